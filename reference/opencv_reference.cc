@@ -37,12 +37,10 @@ Rigid3 FromMats(const cv::Mat& R, const cv::Mat& t) {
 
 OpenCvProblem::OpenCvProblem(const std::vector<PosePair>& pairs) : impl_(new Impl) {
   for (const PosePair& pair : pairs) {
-    const Rigid3 camera_from_world = pair.A.Inverse();
-    const Rigid3 flange_from_base = pair.B.Inverse();
-    impl_->R_world2cam.push_back(ToMat(camera_from_world.rotation));
-    impl_->t_world2cam.push_back(ToMat(camera_from_world.translation));
-    impl_->R_base2gripper.push_back(ToMat(flange_from_base.rotation));
-    impl_->t_base2gripper.push_back(ToMat(flange_from_base.translation));
+    impl_->R_world2cam.push_back(ToMat(pair.A.rotation));
+    impl_->t_world2cam.push_back(ToMat(pair.A.translation));
+    impl_->R_base2gripper.push_back(ToMat(pair.B.rotation));
+    impl_->t_base2gripper.push_back(ToMat(pair.B.translation));
   }
 }
 
@@ -56,8 +54,8 @@ OpenCvResult OpenCvProblem::Solve(OpenCvMethod method) const {
       method == OpenCvMethod::kShah ? cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH
                                     : cv::CALIB_ROBOT_WORLD_HAND_EYE_LI);
   OpenCvResult result;
-  result.Z = FromMats(R_base2world, t_base2world);
-  result.X = FromMats(R_gripper2cam, t_gripper2cam);
+  result.X = FromMats(R_base2world, t_base2world);
+  result.Z = FromMats(R_gripper2cam, t_gripper2cam);
   return result;
 }
 

@@ -1,11 +1,20 @@
 // OpenCV's calibrateRobotWorldHandEye behind our types, for the agreement
 // tests and the benchmarks (never part of the library).
 //
-// OpenCV solves A' X' = Z' B' with A' = camera_from_world ("world2cam"),
-// B' = flange_from_base ("base2gripper"), X' = world_from_base
-// ("base2world") and Z' = camera_from_flange ("gripper2cam"). With our
-// A = world_from_camera and B = base_from_flange (problem.h) that is
-// A' = A^-1, B' = B^-1, and its outputs are our Z = X' and X = Z'.
+// This maps the EQUATION, not OpenCV's frame names. OpenCV's code solves
+// A' X' = Z' B' for whatever A', B' it is given as (R_world2cam, t_world2cam)
+// and (R_base2gripper, t_base2gripper), and returns X' as base2world and Z'
+// as gripper2cam. We give it our A_i = world_from_camera and
+// B_i = base_from_flange (problem.h) unchanged, so it solves A_i X = Z B_i
+// as written: our X (camera_from_flange) comes back as "base2world" and our
+// Z (world_from_base) as "gripper2cam", whatever the names say. Shah's and
+// Li's algorithms are defined on that equation, and `shah` and `li` apply
+// them to it. Following the names instead (handing it A_i^-1, B_i^-1) would
+// solve the inverted equation, whose translations -R_A^T t_A carry rotation
+// noise times |t_A|: several to tens of times further from the Cramer-Rao
+// bound (shah.h, li.h). A user holding data in OpenCV's convention
+// (camera_from_world, flange_from_base) converts them to ours with
+// --invert-A / --invert-B first.
 #ifndef AXZB_REFERENCE_OPENCV_REFERENCE_H_
 #define AXZB_REFERENCE_OPENCV_REFERENCE_H_
 
@@ -18,10 +27,9 @@ namespace axzb::reference {
 
 enum class OpenCvMethod { kShah, kLi };
 
-
 struct OpenCvResult {
-  Rigid3 X;  // camera_from_flange
-  Rigid3 Z;  // world_from_base
+  Rigid3 X;  // "base2world": our X, camera_from_flange
+  Rigid3 Z;  // "gripper2cam": our Z, world_from_base
 };
 
 // Inputs converted once to OpenCV's types (so that benchmarks time the

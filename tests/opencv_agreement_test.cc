@@ -1,7 +1,8 @@
 // `shah` and `li` reproduce OpenCV 4.6's calibrateRobotWorldHandEye
 // (CALIB_ROBOT_WORLD_HAND_EYE_SHAH and _LI) on noisy data, through the
-// convention mapping of reference/opencv_reference.h: rotations to 1e-9 rad,
-// translations to 1e-9 of the data's scale, in mm and in m.
+// equation mapping of reference/opencv_reference.h (our A_i, B_i handed to
+// OpenCV unchanged; its base2world, gripper2cam are our X, Z): rotations to
+// 1e-9 rad, translations to 1e-9 of the data's scale, in mm and in m.
 #ifdef AXZB_WITH_OPENCV
 
 #include <algorithm>

@@ -55,40 +55,36 @@ StatusOr<Eigen::Matrix3d> Orthonormalize(const Eigen::Matrix3d& M) {
   return {Check::Ok(), ProjectToSO3(std::copysign(1.0, det) * M)};
 }
 
-// The inverted poses of a pair, as equation (10) takes them.
-PosePair Inverted(const PosePair& pair) { return {pair.A.Inverse(), pair.B.Inverse()}; }
-
-// C^T (b - C y) of equation (10) for the inverted pairs, from its Kronecker
-// structure: with E = R_cw M_wb - M_cf R_fb and the translation residual
-// r = t_cw - M_cf t_fb - t_cf + R_cw t_wb, a pair adds -vec(R_cw^T E) to
-// vec(M_wb), vec(E R_fb^T + r t_fb^T) to vec(M_cf), -R_cw^T r to t_wb and
-// r to t_cf.
+// C^T (b - C y) of equation (10), from its Kronecker structure: with
+// E = R_A M_X - M_Z R_B and the translation residual
+// r = t_A - M_Z t_B - t_Z + R_A t_X, a pair adds -vec(R_A^T E) to vec(M_X),
+// vec(E R_B^T + r t_B^T) to vec(M_Z), -R_A^T r to t_X and r to t_Z.
 Vector24 NormalResidual(const std::vector<PosePair>& pairs, const Vector24& y) {
-  const Eigen::Matrix3d M_wb = Unvec(y, kKronColRx), M_cf = Unvec(y, kKronColRz);
-  const Eigen::Vector3d t_wb = y.segment<3>(kKronColTx - 1);
-  const Eigen::Vector3d t_cf = y.segment<3>(kKronColTz - 1);
-  Eigen::Matrix3d g_wb = Eigen::Matrix3d::Zero(), g_cf = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d g_twb = Eigen::Vector3d::Zero(), g_tcf = Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d M_X = Unvec(y, kKronColRx), M_Z = Unvec(y, kKronColRz);
+  const Eigen::Vector3d t_X = y.segment<3>(kKronColTx - 1);
+  const Eigen::Vector3d t_Z = y.segment<3>(kKronColTz - 1);
+  Eigen::Matrix3d g_MX = Eigen::Matrix3d::Zero(), g_MZ = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d g_tX = Eigen::Vector3d::Zero(), g_tZ = Eigen::Vector3d::Zero();
   for (const PosePair& pair : pairs) {
-    const PosePair inv = Inverted(pair);
-    const Eigen::Matrix3d& R_cw = inv.A.rotation;
-    const Eigen::Matrix3d& R_fb = inv.B.rotation;
-    const Eigen::Matrix3d E = R_cw * M_wb - M_cf * R_fb;
-    const Eigen::Vector3d r = inv.A.translation - M_cf * inv.B.translation - t_cf + R_cw * t_wb;
-    g_wb.noalias() -= R_cw.transpose() * E;
-    g_cf.noalias() += E * R_fb.transpose() + r * inv.B.translation.transpose();
-    g_twb.noalias() -= R_cw.transpose() * r;
-    g_tcf += r;
+    const Eigen::Matrix3d& R_A = pair.A.rotation;
+    const Eigen::Matrix3d& R_B = pair.B.rotation;
+    const Eigen::Vector3d& t_B = pair.B.translation;
+    const Eigen::Matrix3d E = R_A * M_X - M_Z * R_B;
+    const Eigen::Vector3d r = pair.A.translation - M_Z * t_B - t_Z + R_A * t_X;
+    g_MX.noalias() -= R_A.transpose() * E;
+    g_MZ.noalias() += E * R_B.transpose() + r * t_B.transpose();
+    g_tX.noalias() -= R_A.transpose() * r;
+    g_tZ += r;
   }
   Vector24 g;
   for (int i = 0; i < 3; ++i) {
     for (int k = 0; k < 3; ++k) {
-      g(kKronColRx - 1 + 3 * i + k) = g_wb(i, k);
-      g(kKronColRz - 1 + 3 * i + k) = g_cf(i, k);
+      g(kKronColRx - 1 + 3 * i + k) = g_MX(i, k);
+      g(kKronColRz - 1 + 3 * i + k) = g_MZ(i, k);
     }
   }
-  g.segment<3>(kKronColTx - 1) = g_twb;
-  g.segment<3>(kKronColTz - 1) = g_tcf;
+  g.segment<3>(kKronColTx - 1) = g_tX;
+  g.segment<3>(kKronColTz - 1) = g_tZ;
   return g;
 }
 
@@ -102,10 +98,8 @@ CalibrationResult SolveLi(const Problem& problem, const LiOptions& options) {
   if (check.ok()) check = CheckObservable(pairs, options.observability_tolerance_rad);
   if (!check.ok()) return Failure(check.status, check.message);
 
-  // Equation (10) for (camera_from_world, flange_from_base): its X, Z
-  // columns hold world_from_base and camera_from_flange.
   KroneckerNormalEquations normal;
-  for (const PosePair& pair : pairs) normal.Add(Inverted(pair));
+  for (const PosePair& pair : pairs) normal.Add(pair);
 
   // Step 1. With D = [-b, C]: C^T C and C^T b are blocks of D^T D.
   const Eigen::Matrix<double, kKronCols, kKronCols> DtD = normal.Matrix();
@@ -129,17 +123,17 @@ CalibrationResult SolveLi(const Problem& problem, const LiOptions& options) {
   for (int step = 0; step < options.refinement_steps; ++step) y += solve(NormalResidual(pairs, y));
 
   // Step 2.
-  const Eigen::Matrix3d M_wb = Unvec(y, kKronColRx), M_cf = Unvec(y, kKronColRz);
-  result.info["rotation_scale_z"] = std::cbrt(std::abs(M_wb.determinant()));
-  result.info["rotation_scale_x"] = std::cbrt(std::abs(M_cf.determinant()));
-  const StatusOr<Eigen::Matrix3d> R_wb = Orthonormalize(M_wb);
-  if (!R_wb.ok()) return Failure(R_wb.check.status, R_wb.check.message);
-  const StatusOr<Eigen::Matrix3d> R_cf = Orthonormalize(M_cf);
-  if (!R_cf.ok()) return Failure(R_cf.check.status, R_cf.check.message);
+  const Eigen::Matrix3d M_X = Unvec(y, kKronColRx), M_Z = Unvec(y, kKronColRz);
+  result.info["rotation_scale_x"] = std::cbrt(std::abs(M_X.determinant()));
+  result.info["rotation_scale_z"] = std::cbrt(std::abs(M_Z.determinant()));
+  const StatusOr<Eigen::Matrix3d> R_X = Orthonormalize(M_X);
+  if (!R_X.ok()) return Failure(R_X.check.status, R_X.check.message);
+  const StatusOr<Eigen::Matrix3d> R_Z = Orthonormalize(M_Z);
+  if (!R_Z.ok()) return Failure(R_Z.check.status, R_Z.check.message);
 
   // Step 3.
-  result.Z = Rigid3(R_wb.value, y.segment<3>(kKronColTx - 1));  // world_from_base
-  result.X = Rigid3(R_cf.value, y.segment<3>(kKronColTz - 1));  // camera_from_flange
+  result.X = Rigid3(R_X.value, y.segment<3>(kKronColTx - 1));
+  result.Z = Rigid3(R_Z.value, y.segment<3>(kKronColTz - 1));
   result.status = Status::kOk;
   return result;
 }

@@ -8,21 +8,20 @@
 // Solves A_i X = Z B_i (problem.h) for n >= 3 pairs whose relative rotations
 // are about at least two different axes.
 //
-// Orientation. OpenCV works on the inverted poses camera_from_world = A_i^-1
-// and flange_from_base = B_i^-1, where (1) reads
-//     camera_from_world_i * world_from_base = camera_from_flange * flange_from_base_i
-// (both sides camera_from_base; world_from_base = Z, camera_from_flange = X).
-// That is equation (1) again with the roles A <- A^-1, B <- B^-1, X <- Z,
-// Z <- X, so we write the 12 equations per pair of equation (10)
-// (kronecker_system.h) for the inverted poses, as OpenCV does:
-//     R_cw M_wb - M_cf R_fb = 0                       (9 rows)
-//     M_cf t_fb + t_cf - R_cw t_wb = t_cw             (3 rows)
-// in 24 unknowns: the free 3 x 3 matrices M_wb, M_cf (estimates of R_Z and
-// R_X) and t_wb = t_Z, t_cf = t_X. On our poses the rotation rows are
-// R_A M_X = M_Z R_B up to an orthogonal factor (same residual norm), and the
-// translation rows are the translation of A_i X B_i^-1 = Z, which uses M_X
-// where equation (10) on our poses uses M_Z; under noise the two
-// orientations give different answers, and only this one is OpenCV's.
+// Orientation. Equation (10) (kronecker_system.h) is written for (1) as it
+// stands, on our A_i and B_i:
+//     R_A M_X - M_Z R_B = 0                         (9 rows)
+//     M_Z t_B + t_Z - R_A t_X = t_A                 (3 rows)
+// in 24 unknowns: the free 3 x 3 matrices M_X, M_Z (estimates of R_X and
+// R_Z) and t_X, t_Z. That is exactly OpenCV's system when it is handed A_i
+// as world2cam and B_i as base2gripper (reference/opencv_reference.h;
+// OpenCV builds it for the poses it is given, and its base2world,
+// gripper2cam are then our X, Z). Not on the inverted poses A_i^-1, B_i^-1,
+// where OpenCV's frame names would put them: their translations -R_A^T t_A
+// carry the rotation noise times |t_A|, which on the paper's Gaussian
+// simulation (case 4, seeds 1..200) takes the mean paper error from 1.8x to
+// 59x the mean Cramer-Rao bound at n = 10 (li_test.cc), and from 235x to
+// 6100x at n = 5.
 //
 //  1. Ordinary linear least squares over all 12n rows (Li's method; not the
 //     total least squares of `kronecker-paper`). OpenCV forms the 12n x 24
@@ -31,14 +30,14 @@
 //     (KroneckerNormalEquations: O(n) time, O(1) memory, no 12n x 24
 //     matrix), equilibrate them to unit diagonal and solve by pivoted LDLT.
 //     Normal equations square the condition number of C: in mm, on three
-//     stations of the paper's data, cond(C)^2 ~ 1e7 after equilibration and
-//     the plain solve is off by up to 4e-8 (relative). So we follow with
-//     `refinement_steps` steps of iterative refinement on the residual
-//     computed from the data (corrected semi-normal equations: one more pass
-//     over the pairs each, still O(1) memory), each contracting the error by
-//     ~ eps cond(C)^2. With the default 2 the result agrees with a
-//     long-double QR solve to ~3e-15, and with OpenCV's SVD solve to its
-//     own error, ~5e-11 in mm (1e-14 in m).
+//     stations of the paper's data, cond(C)^2 ~ 1e7 to 2e9 after
+//     equilibration and the plain solve is off by up to 8e-8 (relative). So
+//     we follow with `refinement_steps` steps of iterative refinement on the
+//     residual computed from the data (corrected semi-normal equations: one
+//     more pass over the pairs each, still O(1) memory), each contracting
+//     the error by ~ eps cond(C)^2. With the default 2 the result agrees
+//     with a long-double QR solve to ~2e-15, and with OpenCV's SVD solve to
+//     its own error, ~3e-11 in mm (5e-15 in m).
 //  2. Orthonormalization as OpenCV's: M is scaled by sign(det M) and
 //     projected onto SO(3) (ProjectToSO3: SVD, U V^T, det +1; the same polar
 //     factor as OpenCV's normalizeRotation).
@@ -55,7 +54,7 @@
 // Degeneracy is an error: fewer than 3 pairs, pure translations or a single
 // rotation axis (CheckObservable); a rank-deficient normal matrix; a
 // rotation block with |det| < FLT_EPSILON (OpenCV's own failure test), which
-// is what data without a length scale give (every t_cw zero: b = 0, y = 0).
+// is what data without a length scale give (every t_A zero: b = 0, y = 0).
 #ifndef AXZB_SOLVERS_LI_H_
 #define AXZB_SOLVERS_LI_H_
 

@@ -5,9 +5,11 @@
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
+#include "axzb/metrics.h"
 #include "axzb/simulator.h"
 #include "axzb/so3.h"
 #include "axzb/solvers/kronecker_system.h"
+#include "axzb/uncertainty.h"
 #include "test_util.h"
 
 namespace axzb {
@@ -18,8 +20,7 @@ using testing::RotationErrorDeg;
 using testing::TranslationError;
 
 // Li's method the way OpenCV computes it: the dense 12n x 24 system of
-// equation (10) for the inverted poses, solved by a rank-revealing QR, then
-// sign(det M) M projected.
+// equation (10), solved by a rank-revealing QR, then sign(det M) M projected.
 struct DenseLi {
   Rigid3 X, Z;
 };
@@ -29,7 +30,7 @@ DenseLi SolveDense(const std::vector<PosePair>& pairs) {
   Eigen::MatrixXd C(12 * n, kKronCols - 1);
   Eigen::VectorXd b(12 * n);
   for (int i = 0; i < n; ++i) {
-    const auto D = KroneckerRows({pairs[i].A.Inverse(), pairs[i].B.Inverse()});
+    const auto D = KroneckerRows(pairs[i]);
     C.middleRows<12>(12 * i) = D.rightCols<kKronCols - 1>();
     b.segment<12>(12 * i) = -D.col(kKronColB);
   }
@@ -42,8 +43,8 @@ DenseLi SolveDense(const std::vector<PosePair>& pairs) {
     return ProjectToSO3(M.determinant() > 0 ? M : -M);
   };
   DenseLi out;
-  out.Z = Rigid3(rotation(kKronColRx), y.segment<3>(kKronColTx - 1));
-  out.X = Rigid3(rotation(kKronColRz), y.segment<3>(kKronColTz - 1));
+  out.X = Rigid3(rotation(kKronColRx), y.segment<3>(kKronColTx - 1));
+  out.Z = Rigid3(rotation(kKronColRz), y.segment<3>(kKronColTz - 1));
   return out;
 }
 
@@ -71,8 +72,8 @@ TEST(Li, FullDoublePrecisionOnExactData) {
 
 // The structured normal equations with refinement solve the same least
 // squares as the dense system, in mm and in m, to the dense QR's own
-// rounding (~1e-13 here; against a long-double QR the refined solve is within
-// ~3e-15). Without the refinement the squared condition number shows in mm
+// rounding (~1e-12 here; against a long-double QR the refined solve is within
+// ~2e-15). Without the refinement the squared condition number shows in mm
 // at n = 3, beyond the 1e-9 that agreement with OpenCV asks for.
 TEST(Li, NormalEquationsMatchTheDenseLeastSquares) {
   double refined = 0.0, plain = 0.0;
@@ -110,7 +111,7 @@ TEST(Li, DependsOnTheLengthUnit) {
   EXPECT_GT(RotationErrorDeg(a.X, b.X), 1e-3);
 }
 
-// With every camera at the world origin (t_cw = 0) the right-hand side of
+// With every camera at the world origin (t_A = 0) the right-hand side of
 // (10) vanishes and Li's least squares has no scale.
 TEST(Li, RejectsDataWithoutALengthScale) {
   const Rigid3 X = PaperX(), Z = PaperZ();
@@ -124,6 +125,25 @@ TEST(Li, RejectsDataWithoutALengthScale) {
   }
   const CalibrationResult r = SolveLi(problem);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
+}
+
+// On the paper's simulation with Gaussian noise on A and B (case 4), n = 10,
+// seeds 1..200: the mean paper error over the mean Cramer-Rao bound of the
+// same stations is 1.8 (59 on the inverted poses A^-1, B^-1, the
+// orientation li.h rejects).
+TEST(Li, MeanPaperErrorIsAFewTimesTheCramerRaoBound) {
+  double error = 0.0, bound = 0.0;
+  for (uint64_t seed = 1; seed <= 200; ++seed) {
+    const Simulation sim = PaperData(10, NoiseCase::kOnBoth, seed, NoiseDistribution::kGaussian);
+    const Simulation exact = PaperData(10, NoiseCase::kNone, seed);
+    const StatusOr<Uncertainty> crb =
+        CramerRaoBound(exact.problem.pairs, sim.X_true, sim.Z_true, *sim.problem.noise);
+    const CalibrationResult r = SolveLi(sim.problem);
+    ASSERT_TRUE(crb.ok() && r.ok()) << crb.check.message << r.message;
+    error += CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true).paper_error;
+    bound += ExpectedPaperError(crb.value);
+  }
+  EXPECT_LT(error / bound, 4.0);
 }
 
 TEST(Li, RejectsInvalidOptions) {

@@ -64,40 +64,37 @@ CalibrationResult SolveShah(const Problem& problem, const ShahOptions& options) 
   if (check.ok()) check = CheckObservable(pairs, options.observability_tolerance_rad);
   if (!check.ok()) return Failure(check.status, check.message);
 
-  // One pass over the inverted poses: K of step 1 and the sums of the
-  // normal equations of step 3.
-  Matrix9 K = Matrix9::Zero();                              // sum R_cw (x) R_fb
-  Eigen::Matrix3d sum_R_cw = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3d sum_RtR_cw = Eigen::Matrix3d::Zero();     // sum R_cw^T R_cw
-  Eigen::Vector3d sum_t_cw = Eigen::Vector3d::Zero();
-  Eigen::Vector3d sum_Rt_t_cw = Eigen::Vector3d::Zero();    // sum R_cw^T t_cw
-  Eigen::Vector3d sum_t_fb = Eigen::Vector3d::Zero();
-  Eigen::Matrix<double, 3, 9> sum_Rt_cw_t_fb =
-      Eigen::Matrix<double, 3, 9>::Zero();                  // sum R_cw^T (x) t_fb^T
+  // One pass: K of step 1 and the sums of the normal equations of step 3.
+  Matrix9 K = Matrix9::Zero();                              // sum R_A (x) R_B
+  Eigen::Matrix3d sum_R_A = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d sum_RtR_A = Eigen::Matrix3d::Zero();      // sum R_A^T R_A
+  Eigen::Vector3d sum_t_A = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_Rt_t_A = Eigen::Vector3d::Zero();     // sum R_A^T t_A
+  Eigen::Vector3d sum_t_B = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 3, 9> sum_Rt_A_t_B =
+      Eigen::Matrix<double, 3, 9>::Zero();                  // sum R_A^T (x) t_B^T
   for (const PosePair& pair : pairs) {
-    const Rigid3 camera_from_world = pair.A.Inverse();
-    const Rigid3 flange_from_base = pair.B.Inverse();
-    const Eigen::Matrix3d& R_cw = camera_from_world.rotation;
-    const Eigen::Matrix3d& R_fb = flange_from_base.rotation;
-    const Eigen::Vector3d& t_cw = camera_from_world.translation;
-    const Eigen::Vector3d& t_fb = flange_from_base.translation;
+    const Eigen::Matrix3d& R_A = pair.A.rotation;
+    const Eigen::Matrix3d& R_B = pair.B.rotation;
+    const Eigen::Vector3d& t_A = pair.A.translation;
+    const Eigen::Vector3d& t_B = pair.B.translation;
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
-        K.block<3, 3>(3 * i, 3 * j).noalias() += R_cw(i, j) * R_fb;
-        sum_Rt_cw_t_fb.block<1, 3>(i, 3 * j).noalias() += R_cw(j, i) * t_fb.transpose();
+        K.block<3, 3>(3 * i, 3 * j).noalias() += R_A(i, j) * R_B;
+        sum_Rt_A_t_B.block<1, 3>(i, 3 * j).noalias() += R_A(j, i) * t_B.transpose();
       }
     }
-    sum_R_cw += R_cw;
-    sum_RtR_cw.noalias() += R_cw.transpose() * R_cw;
-    sum_t_cw += t_cw;
-    sum_Rt_t_cw.noalias() += R_cw.transpose() * t_cw;
-    sum_t_fb += t_fb;
+    sum_R_A += R_A;
+    sum_RtR_A.noalias() += R_A.transpose() * R_A;
+    sum_t_A += t_A;
+    sum_Rt_t_A.noalias() += R_A.transpose() * t_A;
+    sum_t_B += t_B;
   }
   const double n = static_cast<double>(pairs.size());
 
   // Step 1: the top singular pair of K, from the eigenvectors of the 9 x 9
-  // K^T K (4x cheaper than an SVD of K): v_1 = vec(R_wb) and
-  // u_1 = K v_1 / sigma_1 = vec(R_cf), up to scale and sign.
+  // K^T K (4x cheaper than an SVD of K): v_1 = vec(R_X) and
+  // u_1 = K v_1 / sigma_1 = vec(R_Z), up to scale and sign.
   const Eigen::SelfAdjointEigenSolver<Matrix9> eig(K.transpose() * K);
   const Vector9& lambda = eig.eigenvalues();  // ascending
   const double sigma1 = std::sqrt(std::max(0.0, lambda(8)));
@@ -116,21 +113,21 @@ CalibrationResult SolveShah(const Problem& problem, const ShahOptions& options) 
   const Vector9 u1 = (K * v1).normalized();
 
   // Step 2.
-  const StatusOr<Eigen::Matrix3d> R_wb = Orthonormalize(Unvec(v1));
-  if (!R_wb.ok()) return Failure(R_wb.check.status, R_wb.check.message);
-  const StatusOr<Eigen::Matrix3d> R_cf = Orthonormalize(Unvec(u1));
-  if (!R_cf.ok()) return Failure(R_cf.check.status, R_cf.check.message);
+  const StatusOr<Eigen::Matrix3d> R_X = Orthonormalize(Unvec(v1));
+  if (!R_X.ok()) return Failure(R_X.check.status, R_X.check.message);
+  const StatusOr<Eigen::Matrix3d> R_Z = Orthonormalize(Unvec(u1));
+  if (!R_Z.ok()) return Failure(R_Z.check.status, R_Z.check.message);
 
-  // Step 3: rows [-R_cw, I] (t_wb; t_cf) = t_cw - R_cf t_fb, normal equations.
-  Vector9 vec_R_cf;
+  // Step 3: rows [-R_A, I] (t_X; t_Z) = t_A - R_Z t_B, normal equations.
+  Vector9 vec_R_Z;
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) vec_R_cf(3 * r + c) = R_cf.value(r, c);
+    for (int c = 0; c < 3; ++c) vec_R_Z(3 * r + c) = R_Z.value(r, c);
   }
   Matrix6 N;
-  N << sum_RtR_cw, -sum_R_cw.transpose(), -sum_R_cw, n * Eigen::Matrix3d::Identity();
+  N << sum_RtR_A, -sum_R_A.transpose(), -sum_R_A, n * Eigen::Matrix3d::Identity();
   Vector6 rhs;
-  rhs.head<3>() = sum_Rt_cw_t_fb * vec_R_cf - sum_Rt_t_cw;  // -sum R_cw^T (t_cw - R_cf t_fb)
-  rhs.tail<3>() = sum_t_cw - R_cf.value * sum_t_fb;          //  sum (t_cw - R_cf t_fb)
+  rhs.head<3>() = sum_Rt_A_t_B * vec_R_Z - sum_Rt_t_A;  // -sum R_A^T (t_A - R_Z t_B)
+  rhs.tail<3>() = sum_t_A - R_Z.value * sum_t_B;         //  sum (t_A - R_Z t_B)
   const Eigen::LDLT<Matrix6> ldlt(N);
   const Vector6 d = ldlt.vectorD().cwiseAbs();
   if (ldlt.info() != Eigen::Success || !(d.minCoeff() > 1e-12 * d.maxCoeff())) {
@@ -140,8 +137,8 @@ CalibrationResult SolveShah(const Problem& problem, const ShahOptions& options) 
   }
   const Vector6 t = ldlt.solve(rhs);
 
-  result.Z = Rigid3(R_wb.value, t.head<3>());  // world_from_base
-  result.X = Rigid3(R_cf.value, t.tail<3>());  // camera_from_flange
+  result.X = Rigid3(R_X.value, t.head<3>());
+  result.Z = Rigid3(R_Z.value, t.tail<3>());
   result.status = Status::kOk;
   return result;
 }

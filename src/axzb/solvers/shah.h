@@ -7,33 +7,29 @@
 // Solves A_i X = Z B_i (problem.h) for n >= 3 pairs whose relative rotations
 // are about at least two different axes.
 //
-// Orientation. OpenCV, following Shah's code, works on the inverted poses
-// camera_from_world = A_i^-1 and flange_from_base = B_i^-1, where (1) reads
-//     camera_from_world_i * world_from_base = camera_from_flange * flange_from_base_i
-// (both sides camera_from_base; world_from_base = Z, camera_from_flange = X).
-// We solve that same equation, on the same inverted poses, so that `shah` is
-// the method OpenCV users know:
-//  1. Rotations. R_cf = R_cw R_wb R_fb^T for every pair, so with row-major
-//     vec (kronecker_system.h), vec(R_cf) = (R_cw (x) R_fb) vec(R_wb), and
-//         K = sum_i R_cw,i (x) R_fb,i    maps vec(R_wb) to n vec(R_cf)
-//     on exact data. The top singular pair of K (Shah's SVD; computed from
-//     the eigenvectors of the 9 x 9 K^T K, which agrees with OpenCV's SVD of K
-//     to ~1e-14) gives vec(R_cf) ~ u_1 and vec(R_wb) ~ v_1 up to scale and
-//     sign. The rotation
-//     step is the same whichever way (1) is written: sum_i <R_A R_X, R_Z R_B>
-//     is one bilinear form.
+// Orientation. Shah's algorithm is applied to (1) as written, on our A_i and
+// B_i: exactly what OpenCV computes when handed A_i as world2cam and B_i as
+// base2gripper (reference/opencv_reference.h; OpenCV solves A' X' = Z' B'
+// for the poses it is given, and its base2world, gripper2cam are then our
+// X, Z). Not on the inverted poses A_i^-1, B_i^-1, where OpenCV's frame names
+// would put them: their translations -R_A^T t_A carry the rotation noise
+// times |t_A|, which on the paper's Gaussian simulation (case 4, n = 10,
+// seeds 1..200) takes the mean paper error from 3.5x to 18x the mean
+// Cramer-Rao bound (shah_test.cc).
+//  1. Rotations. R_Z = R_A,i R_X R_B,i^T for every pair, so with row-major
+//     vec (kronecker_system.h), vec(R_Z) = (R_A,i (x) R_B,i) vec(R_X), and
+//         K = sum_i R_A,i (x) R_B,i    maps vec(R_X) to n vec(R_Z)
+//     on exact data (OpenCV's sum kron(B', A') is the same map on
+//     column-major vecs). The top singular pair of K (Shah's SVD; computed
+//     from the eigenvectors of the 9 x 9 K^T K, which agrees with OpenCV's
+//     SVD of K to ~1e-14) gives vec(R_X) ~ v_1 and vec(R_Z) ~ u_1 up to scale
+//     and sign.
 //  2. Orthonormalization, as Shah and OpenCV: each 3x3 block M is scaled by
 //     sign(det M) (Shah also scales it to unit determinant, which does not
 //     change the projection), then projected onto SO(3) (ProjectToSO3: SVD,
 //     U V^T, det +1; the same polar factor OpenCV's normalizeRotation takes).
-//  3. Translations by linear least squares, given R_cf = R_X, over the
-//     translation part of the equation above:
-//         sum_i || R_cw,i t_wb + t_cw,i - R_cf t_fb,i - t_cf ||^2.
-//     Written on our poses this is the translation of A_i X B_i^-1 = Z; it
-//     uses R_X where equation (4) on the world_from_flange side,
-//     R_A t_X + t_A = R_Z t_B + t_Z, would use R_Z. Under noise R_A R_X R_B^T
-//     differs from R_Z, so the two orientations give different translations;
-//     only this one is OpenCV's (whose code cites Shah's Matlab code).
+//  3. Translations by linear least squares over equation (4) given R_Z:
+//         sum_i || R_A,i t_X + t_A,i - R_Z t_B,i - t_Z ||^2.
 // The 9 x 9 matrix K and the 6 x 6 normal equations of step 3 are
 // accumulated in one pass (O(n) time, O(1) memory); no 3n x 6 matrix.
 //

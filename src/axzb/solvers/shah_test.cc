@@ -5,8 +5,10 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include "axzb/metrics.h"
 #include "axzb/simulator.h"
 #include "axzb/so3.h"
+#include "axzb/uncertainty.h"
 #include "test_util.h"
 
 namespace axzb {
@@ -38,57 +40,54 @@ TEST(Shah, FullDoublePrecisionOnExactData) {
   }
 }
 
-// Steps 1-2 of shah.h against a dense SVD of the explicitly formed K.
+// Steps 1-2 of shah.h against a dense SVD of the explicitly formed
+// K = sum R_A (x) R_B: v_1 is vec(R_X), u_1 is vec(R_Z).
 TEST(Shah, RotationsAreTheOrthonormalizedTopSingularPair) {
   const Simulation sim = PaperData(12, NoiseCase::kOnBoth, 4);
   Eigen::Matrix<double, 9, 9> K = Eigen::Matrix<double, 9, 9>::Zero();
   for (const PosePair& p : sim.problem.pairs) {
-    const Eigen::Matrix3d R_cw = p.A.rotation.transpose(), R_fb = p.B.rotation.transpose();
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) K.block<3, 3>(3 * i, 3 * j) += R_cw(i, j) * R_fb;
+      for (int j = 0; j < 3; ++j) K.block<3, 3>(3 * i, 3 * j) += p.A.rotation(i, j) * p.B.rotation;
     }
   }
   const Eigen::JacobiSVD<Eigen::Matrix<double, 9, 9>> svd(
       K, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix3d M_cf = Unvec(svd.matrixU().col(0));
-  const Eigen::Matrix3d M_wb = Unvec(svd.matrixV().col(0));
-  const Eigen::Matrix3d R_cf = ProjectToSO3(M_cf.determinant() > 0 ? M_cf : -M_cf);
-  const Eigen::Matrix3d R_wb = ProjectToSO3(M_wb.determinant() > 0 ? M_wb : -M_wb);
+  const Eigen::Matrix3d M_X = Unvec(svd.matrixV().col(0));
+  const Eigen::Matrix3d M_Z = Unvec(svd.matrixU().col(0));
+  const Eigen::Matrix3d R_X = ProjectToSO3(M_X.determinant() > 0 ? M_X : -M_X);
+  const Eigen::Matrix3d R_Z = ProjectToSO3(M_Z.determinant() > 0 ? M_Z : -M_Z);
   const CalibrationResult r = SolveShah(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
-  EXPECT_LT(RotationAngle(R_cf, r.X.rotation), 1e-13);
-  EXPECT_LT(RotationAngle(R_wb, r.Z.rotation), 1e-13);
+  EXPECT_LT(RotationAngle(R_X, r.X.rotation), 1e-13);
+  EXPECT_LT(RotationAngle(R_Z, r.Z.rotation), 1e-13);
 }
 
-// Step 3: the translations are the least-squares solution of the
-// camera_from_base translation rows [-R_cw, I] (t_wb; t_cf) = t_cw - R_cf t_fb,
-// and that orientation matters: equation (4) on the world_from_flange side,
-// with the same rotations, gives translations that differ under noise.
-TEST(Shah, TranslationsSolveTheCameraFromBaseEquation) {
+// Step 3: the translations are the least-squares solution of equation (4),
+// [-R_A, I] (t_X; t_Z) = t_A - R_Z t_B. And the orientation matters: the
+// same algorithm on the inverted poses (A^-1 Z = X B^-1, which returns Z as
+// its X and X as its Z) gives other translations under noise.
+TEST(Shah, TranslationsSolveEquationFour) {
   const Simulation sim = PaperData(15, NoiseCase::kOnBoth, 6);
   const CalibrationResult r = SolveShah(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
   const int n = static_cast<int>(sim.problem.pairs.size());
-  Eigen::MatrixXd C_cb(3 * n, 6), C_wf(3 * n, 6);
-  Eigen::VectorXd d_cb(3 * n), d_wf(3 * n);
+  Eigen::MatrixXd C(3 * n, 6);
+  Eigen::VectorXd d(3 * n);
+  Problem inverted;
   for (int i = 0; i < n; ++i) {
     const PosePair& p = sim.problem.pairs[i];
-    const Rigid3 camera_from_world = p.A.Inverse(), flange_from_base = p.B.Inverse();
-    C_cb.block<3, 3>(3 * i, 0) = -camera_from_world.rotation;
-    C_cb.block<3, 3>(3 * i, 3).setIdentity();
-    d_cb.segment<3>(3 * i) =
-        camera_from_world.translation - r.X.rotation * flange_from_base.translation;
-    // R_A t_X - t_Z = R_Z t_B - t_A, unknowns (t_Z, t_X).
-    C_wf.block<3, 3>(3 * i, 0) = -Eigen::Matrix3d::Identity();
-    C_wf.block<3, 3>(3 * i, 3) = p.A.rotation;
-    d_wf.segment<3>(3 * i) = r.Z.rotation * p.B.translation - p.A.translation;
+    C.block<3, 3>(3 * i, 0) = -p.A.rotation;
+    C.block<3, 3>(3 * i, 3).setIdentity();
+    d.segment<3>(3 * i) = p.A.translation - r.Z.rotation * p.B.translation;
+    inverted.pairs.push_back({p.A.Inverse(), p.B.Inverse()});
   }
-  const Eigen::VectorXd t_cb = C_cb.colPivHouseholderQr().solve(d_cb);
-  const Eigen::VectorXd t_wf = C_wf.colPivHouseholderQr().solve(d_wf);
+  const Eigen::VectorXd t = C.colPivHouseholderQr().solve(d);
   const double scale = CharacteristicLength(sim.problem.pairs);
-  EXPECT_LT((t_cb.head<3>() - r.Z.translation).norm(), 1e-12 * scale);
-  EXPECT_LT((t_cb.tail<3>() - r.X.translation).norm(), 1e-12 * scale);
-  EXPECT_GT((t_wf.tail<3>() - r.X.translation).norm(), 0.1);  // mm; here 2.6
+  EXPECT_LT((t.head<3>() - r.X.translation).norm(), 1e-12 * scale);
+  EXPECT_LT((t.tail<3>() - r.Z.translation).norm(), 1e-12 * scale);
+  const CalibrationResult q = SolveShah(inverted);
+  ASSERT_TRUE(q.ok()) << q.message;
+  EXPECT_GT(TranslationError(q.Z, r.X), 0.1);  // mm; here 2.6
 }
 
 // Relative rotations that are half turns about three perpendicular axes pass
@@ -110,6 +109,25 @@ TEST(Shah, RejectsHalfTurnsAboutThreePerpendicularAxes) {
   const CalibrationResult r = SolveShah(problem);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
   EXPECT_NE(r.message.find("not simple"), std::string::npos) << r.message;
+}
+
+// On the paper's simulation with Gaussian noise on A and B (case 4), n = 10,
+// seeds 1..200: the mean paper error over the mean Cramer-Rao bound of the
+// same stations is 3.5 (18 on the inverted poses A^-1, B^-1, the
+// orientation shah.h rejects).
+TEST(Shah, MeanPaperErrorIsAFewTimesTheCramerRaoBound) {
+  double error = 0.0, bound = 0.0;
+  for (uint64_t seed = 1; seed <= 200; ++seed) {
+    const Simulation sim = PaperData(10, NoiseCase::kOnBoth, seed, NoiseDistribution::kGaussian);
+    const Simulation exact = PaperData(10, NoiseCase::kNone, seed);
+    const StatusOr<Uncertainty> crb =
+        CramerRaoBound(exact.problem.pairs, sim.X_true, sim.Z_true, *sim.problem.noise);
+    const CalibrationResult r = SolveShah(sim.problem);
+    ASSERT_TRUE(crb.ok() && r.ok()) << crb.check.message << r.message;
+    error += CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true).paper_error;
+    bound += ExpectedPaperError(crb.value);
+  }
+  EXPECT_LT(error / bound, 6.0);
 }
 
 TEST(Shah, RejectsInvalidOptions) {
