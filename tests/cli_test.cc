@@ -304,3 +304,71 @@ TEST(Cli, MlWithoutNoiseModelWarnsOnStderr) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, RobustFlagsTheOutliersAndPlainWarnsAboutThem) {
+  const CliRun sim = Axzb("simulate --case 4 --stations 20 --seed 4 --outliers 0.2", "rob_sim");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json truth = json::parse(sim.out)["truth"];
+  ASSERT_EQ(truth["outliers"].size(), 20u);
+  const std::string input = WriteFile("rob_sim.json", sim.out);
+
+  const CliRun robust = Axzb("calibrate " + input + " --robust", "rob_cal");
+  ASSERT_EQ(robust.status, 0) << robust.err;
+  const json out = json::parse(robust.out);
+  ASSERT_EQ(out["inliers"].size(), 20u);
+  int outliers = 0;
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(out["inliers"][i].get<bool>(), !truth["outliers"][i].get<bool>()) << "pair " << i;
+    outliers += truth["outliers"][i].get<bool>();
+  }
+  EXPECT_EQ(outliers, 4);
+  EXPECT_NE(robust.err.find("4 of 20 pairs judged outliers"), std::string::npos) << robust.err;
+  EXPECT_LT(MaxAbsDiff(out["Z"], truth["Z"]), 3.0);  // mm
+
+  // Without --robust the outliers pull the fit, and the diagnostics say so.
+  const CliRun plain = Axzb("calibrate " + input, "rob_plain");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_FALSE(json::parse(plain.out).contains("inliers"));
+  EXPECT_NE(plain.err.find("residual"), std::string::npos) << plain.err;
+}
+
+TEST(Cli, DiagnosticsAreInTheOutput) {
+  const std::string input = WriteFile("diag.json", Axzb("simulate --stations 12 --seed 6", "diag_sim").out);
+  const CliRun cal = Axzb("calibrate " + input + " --method kronecker", "diag_cal");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const json d = json::parse(cal.out)["diagnostics"];
+  EXPECT_EQ(d["num_pairs"], 12);
+  EXPECT_GT(d["max_relative_rotation_deg"].get<double>(), 5.0);
+  EXPECT_GT(d["axis_spread_deg"].get<double>(), 0.0);
+  EXPECT_EQ(d["whitened_residuals"].size(), 12u);
+  EXPECT_TRUE(cal.err.empty()) << cal.err;
+}
+
+// The same input gives the same output, bit for bit (solve_seconds aside),
+// for the default method, the robust path and the seeded swarm.
+TEST(Cli, CalibrateIsDeterministic) {
+  const std::string input =
+      WriteFile("det.json", Axzb("simulate --stations 15 --seed 2 --outliers 0.2", "det_sim").out);
+  for (const char* options : {"", "--robust", "--method mpso"}) {
+    SCOPED_TRACE(options);
+    const CliRun a = Axzb("calibrate " + input + " " + options, "det_a");
+    const CliRun b = Axzb("calibrate " + input + " " + options, "det_b");
+    ASSERT_EQ(a.status, 0) << a.err;
+    json ja = json::parse(a.out), jb = json::parse(b.out);
+    ja.erase("solve_seconds");
+    jb.erase("solve_seconds");
+    EXPECT_EQ(ja.dump(), jb.dump());
+    EXPECT_EQ(a.err, b.err);
+  }
+}
+
+TEST(Cli, SimulateRejectsABadOutlierFraction) {
+  const CliRun r = Axzb("simulate --outliers 1.5", "bad_outliers");
+  EXPECT_NE(r.status, 0);
+  EXPECT_TRUE(OneLine(r.err)) << r.err;
+  EXPECT_NE(r.err.find("--outliers"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -17,6 +17,7 @@ struct CalibrateArgs {
   int repeat = 1;
   bool invert_a = false;
   bool invert_b = false;
+  bool robust = false;
   MpsoOptions mpso;                   // --mpso-*
   std::vector<double> mpso_range_tx;  // LO,HI of every component; empty: from the data
   std::vector<double> mpso_range_tz;
@@ -37,6 +38,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   options.repeat = args.repeat;
   options.invert_A = args.invert_a;
   options.invert_B = args.invert_b;
+  options.robust = args.robust;
   options.solver.mpso = args.mpso;
   if (!args.mpso_range_tx.empty()) {
     options.solver.mpso.range_tX = MpsoBox::Cube(args.mpso_range_tx[0], args.mpso_range_tx[1]);
@@ -66,6 +68,9 @@ Command AddCalibrateCommand(CLI::App* parent) {
   app->add_flag("--invert-A", args->invert_a,
                 "the A_i are camera_from_world (OpenCV, PnP): invert them first");
   app->add_flag("--invert-B", args->invert_b, "the B_i are flange_from_base: invert them first");
+  app->add_flag("--robust", args->robust,
+                "tolerate outlier pairs (RANSAC over sets of 3 pairs, then the method on the "
+                "inliers); adds \"inliers\" to the output");
   app->add_option("--mpso-seed", args->mpso.seed, "mpso: random seed; the same seed gives the same result")
       ->capture_default_str();
   app->add_option("--mpso-particles", args->mpso.swarm_size, "mpso: particles per swarm")

@@ -6,6 +6,7 @@
 #include "axzb/json_io.h"
 #include "axzb/method.h"
 #include "axzb/metrics.h"
+#include "axzb/robust.h"
 #include "cli_common.h"
 
 namespace axzb::cli {
@@ -15,6 +16,8 @@ struct SimulateArgs {
   SimulationArgs sim;
   std::string units = "mm";
   std::string output = "-";
+  double outliers = 0.0;  // fraction of pairs replaced by gross outliers
+  uint64_t outlier_seed = 1;
 };
 
 int RunSimulate(const SimulateArgs& args) {
@@ -27,9 +30,21 @@ int RunSimulate(const SimulateArgs& args) {
   } else if (args.units != "mm") {
     return Fail("unknown unit '" + args.units + "' (known: mm, m)");
   }
-  const Simulation sim = Simulate(options);
-  const Check written =
-      WriteTextFile(args.output, SimulationToJson(sim, options, unit_scale, args.units));
+  if (!(args.outliers >= 0.0 && args.outliers <= 1.0)) {
+    return Fail("--outliers must be a fraction in [0, 1]");
+  }
+  Simulation sim = Simulate(options);
+  std::vector<bool> outliers;
+  if (args.outliers > 0.0) {
+    OutlierOptions outlier_options;
+    outlier_options.fraction = args.outliers;
+    outlier_options.seed = args.outlier_seed;
+    ContaminatedProblem contaminated = AddGrossOutliers(sim.problem, outlier_options);
+    sim.problem = std::move(contaminated.problem);
+    outliers = std::move(contaminated.is_outlier);
+  }
+  const Check written = WriteTextFile(
+      args.output, SimulationToJson(sim, options, unit_scale, args.units, outliers));
   return written.ok() ? 0 : Fail(written.message);
 }
 
@@ -76,6 +91,12 @@ int RunDemo(const DemoArgs& args) {
   std::printf("  X: rotation %.4f deg, translation %.4f mm\n", e.rot_err_x_deg, e.trans_err_x);
   std::printf("  Z: rotation %.4f deg, translation %.4f mm\n", e.rot_err_z_deg, e.trans_err_z);
   std::printf("  paper's metric ||X^-X||_F^2 + ||Z^-Z||_F^2 = %.4g\n", e.paper_error);
+  if (report.result.uncertainty) {
+    const Uncertainty& u = *report.result.uncertainty;
+    std::printf("Expected RMS error (the method's own uncertainty):\n");
+    std::printf("  X: rotation %.4f deg, translation %.4f mm\n", u.x_rotation_deg(), u.x_translation());
+    std::printf("  Z: rotation %.4f deg, translation %.4f mm\n", u.z_rotation_deg(), u.z_translation());
+  }
   std::printf("RMS residual of A_i X = Z B_i: %.4f deg, %.4f mm\n", rms.rotation_deg, rms.translation);
   return 0;
 }
@@ -88,6 +109,12 @@ Command AddSimulateCommand(CLI::App* parent) {
       "simulate", "write the paper's PUMA 560 experiment as an input file, truth under \"truth\"");
   AddSimulationOptions(app, &args->sim);
   app->add_option("--units", args->units, "length unit of the output: mm or m")->capture_default_str();
+  app->add_option("--outliers", args->outliers,
+                  "fraction of the pairs replaced by gross outliers (a wrong detection, a pose "
+                  "from another station), flagged under truth.outliers; for trying --robust")
+      ->capture_default_str();
+  app->add_option("--outlier-seed", args->outlier_seed, "random seed of the outliers")
+      ->capture_default_str();
   app->add_option("--output,-o", args->output, "output JSON file (default: standard output)");
   return {app, [args] { return RunSimulate(*args); }};
 }

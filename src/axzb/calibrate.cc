@@ -17,7 +17,7 @@ bool CalibrateOptions::IsValid(std::string* error) const {
     *error = "repeat must be at least 1";
     return false;
   }
-  return solver.IsValid(error);
+  return solver.IsValid(error) && robust_options.IsValid(error) && diagnostics.IsValid(error);
 }
 
 namespace {
@@ -44,7 +44,8 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
     return report;
   }
   const MethodInfo& info = GetMethodInfo(options.method);
-  Check check = CheckPairs(problem.pairs, info.min_pairs);
+  Check check = CheckPairs(problem.pairs,
+                          options.robust ? std::max(info.min_pairs, kRobustMinPairs) : info.min_pairs);
   if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
   if (!check.ok()) {
     report.result = Failure(check.status, check.message);
@@ -62,7 +63,9 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
   std::vector<double> seconds;
   for (int k = 0; k < options.repeat; ++k) {
     const auto start = std::chrono::steady_clock::now();
-    report.result = Solve(options.method, prepared, options.solver);
+    report.result = options.robust
+                        ? SolveRobust(options.method, prepared, options.solver, options.robust_options)
+                        : Solve(options.method, prepared, options.solver);
     const auto stop = std::chrono::steady_clock::now();
     seconds.push_back(std::chrono::duration<double>(stop - start).count());
     if (!report.result.ok()) break;
@@ -79,6 +82,19 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
     return report;
   }
   result.residuals = PairResiduals(prepared.pairs, result.X, result.Z);
+
+  DiagnosticsOptions diagnostics = options.diagnostics;
+  diagnostics.use = result.inliers.value_or(std::vector<bool>());
+  diagnostics.inverted_A = options.invert_A;
+  diagnostics.inverted_B = options.invert_B;
+  const StatusOr<Diagnostics> diagnosed = ComputeDiagnostics(prepared, result.X, result.Z, diagnostics);
+  if (!diagnosed.ok()) {
+    result = Failure(diagnosed.check.status, "diagnostics: " + diagnosed.check.message);
+    return report;
+  }
+  report.diagnostics = diagnosed.value;
+  result.warnings.insert(result.warnings.end(), report.diagnostics.warnings.begin(),
+                         report.diagnostics.warnings.end());
   return report;
 }
 

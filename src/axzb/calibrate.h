@@ -1,5 +1,5 @@
 // The full calibration path that the CLI and the bindings call:
-// validate -> adapt conventions -> solve -> check -> report.
+// validate -> adapt conventions -> solve -> check -> diagnose -> report.
 //
 //  1. Options and data are validated (validate.h): every pair finite, its
 //     rotation blocks rotations within kRotationTolerance, at least the
@@ -14,14 +14,22 @@
 //     det +1 to 1e-9. A solver that returns anything else is reported as an
 //     error, never passed on as a solution.
 //  6. The residual of every pair is attached (metrics.h).
+//  7. Diagnostics (diagnostics.h) are computed for every result, on the
+//     pairs it was computed from (the inliers of a robust solve), and their
+//     warnings appended to result.warnings.
+// With `robust`, step 4 is SolveRobust (robust.h): RANSAC over minimal sets,
+// then the method on the inliers; result.inliers flags them. It needs at
+// least kRobustMinPairs pairs.
 #ifndef AXZB_CALIBRATE_H_
 #define AXZB_CALIBRATE_H_
 
 #include <string>
 
+#include "axzb/diagnostics.h"
 #include "axzb/method.h"
 #include "axzb/problem.h"
 #include "axzb/result.h"
+#include "axzb/robust.h"
 
 namespace axzb {
 
@@ -37,6 +45,12 @@ struct CalibrateOptions {
   // wall time of one solve in `solve_seconds` (validation and reporting are
   // not timed).
   int repeat = 1;
+  // Tolerate outlier pairs (robust.h); the options of that layer.
+  bool robust = false;
+  RobustOptions robust_options;
+  // Thresholds of the warnings (diagnostics.h). Its `use` and `inverted_*`
+  // are set by Calibrate().
+  DiagnosticsOptions diagnostics;
 
   bool IsValid(std::string* error) const;
 };
@@ -44,6 +58,7 @@ struct CalibrateOptions {
 struct CalibrationReport {
   CalibrationResult result;
   double solve_seconds = 0.0;  // median over `repeat` solves
+  Diagnostics diagnostics;     // when result.ok()
 };
 
 CalibrationReport Calibrate(const Problem& problem,

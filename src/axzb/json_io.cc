@@ -92,6 +92,44 @@ json NoiseLevelToJson(const NoiseLevel& level) {
           {"translation", level.translation}};
 }
 
+json Vector3ToJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json RotationDeterminationToJson(const RotationDetermination& r) {
+  json out;
+  out["worst_sigma_deg"] = r.worst_sigma_deg;
+  out["best_sigma_deg"] = r.best_sigma_deg;
+  out["worst_axis"] = Vector3ToJson(r.worst_axis);
+  out["ratio"] = r.ratio;
+  return out;
+}
+
+// Infinite values (a singular information matrix) are written as null.
+json DiagnosticsToJson(const Diagnostics& d) {
+  json out;
+  out["num_pairs"] = d.num_pairs;
+  out["num_used"] = d.num_used;
+  out["max_relative_rotation_deg"] = d.max_relative_rotation_deg;
+  out["min_relative_rotation_deg"] = d.min_relative_rotation_deg;
+  out["rotation_spread_deg"] = Vector3ToJson(d.rotation_spread_deg);
+  out["axis_spread_deg"] = d.axis_spread_deg;
+  out["dominant_axis"] = Vector3ToJson(d.dominant_axis);
+  out["information_condition"] = d.information_condition;
+  out["X"] = RotationDeterminationToJson(d.X);
+  out["Z"] = RotationDeterminationToJson(d.Z);
+  out["noise"] = {{"estimated", d.noise_estimated},
+                  {"A", NoiseLevelToJson(d.noise.A)},
+                  {"B", NoiseLevelToJson(d.noise.B)}};
+  out["rms_rotation_deg"] = d.rms.rotation_deg;
+  out["rms_translation"] = d.rms.translation;
+  out["whitened_residuals"] = d.whitened;
+  out["median_whitened_residual"] = d.median_whitened;
+  out["noise_model_ratio"] = d.noise_model_ratio;
+  out["convention"] = {{"as_given", d.convention.as_given},
+                       {"invert_A", d.convention.invert_A},
+                       {"invert_B", d.convention.invert_B}};
+  return out;
+}
+
 }  // namespace
 
 StatusOr<Problem> ParseProblemJson(const std::string& text) {
@@ -216,6 +254,8 @@ std::string ReportToJson(const CalibrationReport& report, Method method) {
   out["info"] = json::object();
   for (const auto& [key, value] : r.info) out["info"][key] = value;
   out["warnings"] = r.warnings;
+  out["diagnostics"] = DiagnosticsToJson(report.diagnostics);
+  if (r.inliers) out["inliers"] = *r.inliers;
   if (r.uncertainty) {
     const Uncertainty& u = *r.uncertainty;
     json cov = json::array();
@@ -234,7 +274,7 @@ std::string ReportToJson(const CalibrationReport& report, Method method) {
 
 std::string SimulationToJson(const Simulation& simulation,
                              const SimulationOptions& options, double unit_scale,
-                             const std::string& unit_name) {
+                             const std::string& unit_name, const std::vector<bool>& outliers) {
   json pairs = json::array();
   for (const PosePair& pair : ScaleTranslations(simulation.problem.pairs, unit_scale)) {
     pairs.push_back({{"A", MatrixToJson(pair.A.ToMatrix())},
@@ -254,6 +294,7 @@ std::string SimulationToJson(const Simulation& simulation,
   }
   out["truth"] = {{"X", MatrixToJson(scaled(simulation.X_true).ToMatrix())},
                   {"Z", MatrixToJson(scaled(simulation.Z_true).ToMatrix())}};
+  if (!outliers.empty()) out["truth"]["outliers"] = outliers;
   out["units"] = unit_name;
   json joints = json::array();
   for (const Eigen::VectorXd& q : simulation.joints) {

@@ -9,6 +9,7 @@
 #define AXZB_JSON_IO_H_
 
 #include <string>
+#include <vector>
 
 #include "axzb/calibrate.h"
 #include "axzb/problem.h"
@@ -35,11 +36,14 @@ std::string ReportToJson(const CalibrationReport& report, Method method);
 // The simulate output: the input format plus "truth": {"X", "Z"}, "units"
 // and "simulation" (robot, case, seed, noise distribution, joint angles).
 // `unit_scale` multiplies every translation (1 for mm, 0.001 for m) and
-// `unit_name` is written under "units".
+// `unit_name` is written under "units". A non-empty `outliers` (one flag
+// per pair: replaced by a gross outlier, robust.h) is written as
+// "truth": {"outliers": [...]}.
 std::string SimulationToJson(const Simulation& simulation,
                              const SimulationOptions& options,
                              double unit_scale = 1.0,
-                             const std::string& unit_name = "mm");
+                             const std::string& unit_name = "mm",
+                             const std::vector<bool>& outliers = {});
 
 }  // namespace axzb
 

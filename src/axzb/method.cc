@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <functional>
 
+#include "axzb/validate.h"
+
 namespace axzb {
 namespace {
 
@@ -115,6 +117,10 @@ CalibrationResult Solve(Method method, const Problem& problem,
                         const SolverOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
+  if (problem.noise) {
+    const Check noise = CheckNoise(*problem.noise);
+    if (!noise.ok()) return Failure(noise.status, noise.message);
+  }
   for (const Entry& e : Table()) {
     if (e.info.method == method) return e.solve(problem, options);
   }

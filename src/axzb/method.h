@@ -74,8 +74,10 @@ std::optional<Method> StringToMethod(const std::string& name);
 // "kronecker, kronecker-paper, ..." for error messages and --help.
 std::string MethodNames();
 
-// Runs `method` on `problem`. No validation or post-processing beyond what
-// the solver itself does; see Calibrate() in calibrate.h for the full path.
+// Runs `method` on `problem`. Validates the options and the noise model (so
+// that methods which ignore the model reject a bad one too); the pairs are
+// the solver's to check. No post-processing; see Calibrate() in calibrate.h
+// for the full path.
 CalibrationResult Solve(Method method, const Problem& problem,
                         const SolverOptions& options = {});
 

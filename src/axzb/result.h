@@ -54,6 +54,10 @@ struct CalibrationResult {
   std::vector<PairResidual> residuals;
   // Filled by methods that estimate it (ml).
   std::optional<Uncertainty> uncertainty;
+  // Filled by the robust path (robust.h): one flag per input pair, input
+  // order, true for the pairs judged inliers (the ones the result is
+  // computed from).
+  std::optional<std::vector<bool>> inliers;
 
   bool ok() const { return status == Status::kOk; }
 };

@@ -5,6 +5,7 @@
 
 #include "axzb/random.h"
 #include "axzb/so3.h"
+#include "axzb/validate.h"
 
 namespace axzb {
 
@@ -44,8 +45,21 @@ bool SimulationOptions::IsValid(std::string* error) const {
     return false;
   }
   for (const DhJoint& j : robot.joints) {
+    if (!(std::isfinite(j.alpha_rad) && std::isfinite(j.a) && std::isfinite(j.d) &&
+          std::isfinite(j.theta_offset_rad) && std::isfinite(j.min_rad) && std::isfinite(j.max_rad))) {
+      *error = "simulation: a joint has a non-finite parameter or limit";
+      return false;
+    }
     if (!(j.min_rad <= j.max_rad)) {
       *error = "simulation: a joint has min > max";
+      return false;
+    }
+  }
+  for (const auto& [name, pose] : {std::pair<const char*, const Rigid3*>{"simulation: X", &X},
+                                   std::pair<const char*, const Rigid3*>{"simulation: Z", &Z}}) {
+    const Check check = CheckRigid(*pose, name);
+    if (!check.ok()) {
+      *error = check.message;
       return false;
     }
   }

@@ -25,7 +25,27 @@ bool MlOptions::IsValid(std::string* error) const {
     *error = "ml: polish_steps must be >= 0";
     return false;
   }
+  if (!(std::isfinite(loss_scale) && loss_scale > 0.0)) {
+    *error = "ml: loss_scale must be a finite number > 0";
+    return false;
+  }
   return start.IsValid(error);
+}
+
+const char* MlLossToString(MlLoss loss) {
+  switch (loss) {
+    case MlLoss::kNone: return "none";
+    case MlLoss::kHuber: return "huber";
+    case MlLoss::kCauchy: return "cauchy";
+  }
+  return "";
+}
+
+std::optional<MlLoss> StringToMlLoss(const std::string& name) {
+  for (MlLoss loss : {MlLoss::kNone, MlLoss::kHuber, MlLoss::kCauchy}) {
+    if (name == MlLossToString(loss)) return loss;
+  }
+  return std::nullopt;
 }
 
 namespace {
@@ -50,22 +70,27 @@ Rigid3 ToRigid(const double* q, const double* t) {
 
 // The whitened residuals L_i^-1 e_i of all pairs (ML), as one Ceres
 // residual block of 6n rows: X and Z are converted once per evaluation and
-// Ceres' per-block bookkeeping is paid once, not n times.
+// Ceres' per-block bookkeeping is paid once, not n times. Under a robust
+// loss (applied per block) each pair is its own block: `count` pairs from
+// `first`.
 class AllPairsCost final : public ceres::CostFunction {
  public:
-  AllPairsCost(const std::vector<PosePair>& pairs, const std::vector<Matrix6d>& whitening)
-      : pairs_(pairs), whitening_(whitening) {
-    set_num_residuals(6 * static_cast<int>(pairs.size()));
+  AllPairsCost(const std::vector<PosePair>& pairs, const std::vector<Matrix6d>& whitening,
+               size_t first, size_t count)
+      : pairs_(pairs), whitening_(whitening), first_(first), count_(count) {
+    set_num_residuals(6 * static_cast<int>(count));
     *mutable_parameter_block_sizes() = {4, 3, 4, 3};
   }
 
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
     const Rigid3 X = ToRigid(params[0], params[1]);
     const Rigid3 Z = ToRigid(params[2], params[3]);
-    const int n = static_cast<int>(pairs_.size());
+    const int n = static_cast<int>(count_);
+    const std::vector<PosePair>::const_iterator pairs = pairs_.begin() + first_;
+    const std::vector<Matrix6d>::const_iterator whitening = whitening_.begin() + first_;
     Eigen::Map<Eigen::VectorXd> r(residuals, 6 * n);
     if (jacobians == nullptr) {
-      for (int i = 0; i < n; ++i) r.segment<6>(6 * i) = whitening_[i] * PairError(pairs_[i], X, Z);
+      for (int i = 0; i < n; ++i) r.segment<6>(6 * i) = whitening[i] * PairError(pairs[i], X, Z);
       return true;
     }
     const Eigen::Matrix<double, 3, 4> Gx = QuaternionToTangent(params[0]);
@@ -73,9 +98,9 @@ class AllPairsCost final : public ceres::CostFunction {
     using Rows4 = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>;
     using Rows3 = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
     for (int i = 0; i < n; ++i) {
-      const PairLinearization lin = LinearizePair(pairs_[i], X, Z);
-      r.segment<6>(6 * i) = whitening_[i] * lin.residual;
-      const Matrix6x12d J = whitening_[i].lazyProduct(lin.jacobian);
+      const PairLinearization lin = LinearizePair(pairs[i], X, Z);
+      r.segment<6>(6 * i) = whitening[i] * lin.residual;
+      const Matrix6x12d J = whitening[i].lazyProduct(lin.jacobian);
       if (jacobians[0]) Rows4(jacobians[0], 6 * n, 4).middleRows<6>(6 * i) = J.leftCols<3>() * Gx;
       if (jacobians[1]) Rows3(jacobians[1], 6 * n, 3).middleRows<6>(6 * i) = J.middleCols<3>(3);
       if (jacobians[2]) Rows4(jacobians[2], 6 * n, 4).middleRows<6>(6 * i) = J.middleCols<3>(6) * Gz;
@@ -87,6 +112,7 @@ class AllPairsCost final : public ceres::CostFunction {
  private:
   const std::vector<PosePair>& pairs_;
   const std::vector<Matrix6d>& whitening_;
+  const size_t first_, count_;
 };
 
 // L_i^-1 with S_i = L_i L_i^T, by forward substitution (Eigen's
@@ -106,28 +132,46 @@ Matrix6d Whitening(const Matrix6d& S) {
   return W;
 }
 
+// rho(s) and rho'(s) of a Ceres loss.
+double Rho(const ceres::LossFunction& loss, double s, int derivative) {
+  double rho[3];
+  loss.Evaluate(s, rho);
+  return rho[derivative];
+}
+
+// Half the objective: sum_i s_i, or sum_i rho(s_i) with a loss.
 double Cost(const std::vector<PosePair>& pairs, const std::vector<Matrix6d>& whitening,
-            const Rigid3& X, const Rigid3& Z) {
+            const Rigid3& X, const Rigid3& Z, const ceres::LossFunction* loss) {
   double cost = 0.0;
   for (size_t i = 0; i < pairs.size(); ++i) {
-    cost += (whitening[i] * PairError(pairs[i], X, Z)).squaredNorm();
+    const double s = (whitening[i] * PairError(pairs[i], X, Z)).squaredNorm();
+    cost += loss ? Rho(*loss, s, 0) : s;
   }
   return 0.5 * cost;
 }
 
 // One Gauss-Newton step of (ML) in the tangent parametrization
 // (w_X, v_X, w_Z, v_Z), in one pass over the pairs; with a `reweight` model,
-// the whitening of every pair is first re-evaluated at (X, Z).
+// the whitening of every pair is first re-evaluated at (X, Z); with a loss,
+// each pair is weighted by rho'(s_i) (IRLS).
 Eigen::Matrix<double, 12, 1> GaussNewtonStep(const std::vector<PosePair>& pairs,
                                              const NoiseModel* reweight,
                                              std::vector<Matrix6d>& whitening,
-                                             const Rigid3& X, const Rigid3& Z) {
+                                             const Rigid3& X, const Rigid3& Z,
+                                             const ceres::LossFunction* loss) {
   Eigen::Matrix<double, 12, 12> F = Eigen::Matrix<double, 12, 12>::Zero();
   Eigen::Matrix<double, 12, 1> g = Eigen::Matrix<double, 12, 1>::Zero();
   for (size_t i = 0; i < pairs.size(); ++i) {
     const PairLinearization lin = LinearizePair(pairs[i], X, Z);
     if (reweight) whitening[i] = Whitening(ResidualCovariance(lin.noise_b_jacobian, *reweight));
     const Matrix6x12d J = whitening[i].lazyProduct(lin.jacobian);
+    if (loss) {
+      const Vector6d r = whitening[i] * lin.residual;
+      const double weight = Rho(*loss, r.squaredNorm(), 1);
+      F.noalias() += weight * J.transpose().lazyProduct(J);
+      g.noalias() += weight * (J.transpose() * r);
+      continue;
+    }
     F.noalias() += J.transpose().lazyProduct(J);
     g.noalias() += J.transpose() * (whitening[i] * lin.residual);
   }
@@ -199,11 +243,23 @@ CalibrationResult RefineMl(const Problem& problem, const Rigid3& X0, const Rigid
     whitening[i] = Whitening(ResidualCovariance(NoiseBJacobian(pairs[i], start.X, start.Z), model));
   }
 
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (options.loss == MlLoss::kHuber) loss = std::make_unique<ceres::HuberLoss>(options.loss_scale);
+  if (options.loss == MlLoss::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem ceres_problem(problem_options);
   ceres::EigenQuaternionManifold quaternion_manifold;
-  ceres_problem.AddResidualBlock(new AllPairsCost(pairs, whitening), nullptr, qx, tx, qz, tz);
+  if (loss) {
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      ceres_problem.AddResidualBlock(new AllPairsCost(pairs, whitening, i, 1), loss.get(), qx, tx, qz, tz);
+    }
+  } else {
+    ceres_problem.AddResidualBlock(new AllPairsCost(pairs, whitening, 0, pairs.size()), nullptr, qx, tx,
+                                   qz, tz);
+  }
   ceres_problem.SetManifold(qx, &quaternion_manifold);
   ceres_problem.SetManifold(qz, &quaternion_manifold);
 
@@ -238,11 +294,11 @@ CalibrationResult RefineMl(const Problem& problem, const Rigid3& X0, const Rigid
   for (; polish_steps < options.polish_steps; ++polish_steps) {
     if (estimated) model = EstimateNoise(pairs, X, Z);
     const Eigen::Matrix<double, 12, 1> step =
-        GaussNewtonStep(pairs, reweight ? &model : nullptr, whitening, X, Z);
+        GaussNewtonStep(pairs, reweight ? &model : nullptr, whitening, X, Z, loss.get());
     if (!step.allFinite()) break;
     const Rigid3 X_new = Retract(X, step.head<6>()), Z_new = Retract(Z, step.tail<6>());
-    const double before = Cost(pairs, whitening, X, Z);
-    if (Cost(pairs, whitening, X_new, Z_new) > before * (1.0 + 1e-12) + 1e-300) break;
+    const double before = Cost(pairs, whitening, X, Z, loss.get());
+    if (Cost(pairs, whitening, X_new, Z_new, loss.get()) > before * (1.0 + 1e-12) + 1e-300) break;
     X = X_new;
     Z = Z_new;
     const double moved = std::max(step.segment<3>(0).norm(), step.segment<3>(6).norm()) +
@@ -252,8 +308,8 @@ CalibrationResult RefineMl(const Problem& problem, const Rigid3& X0, const Rigid
 
   CalibrationResult result;
   // The final objective, and the start measured by it.
-  const double final_cost = Cost(pairs, whitening, X, Z);
-  const double start_cost = Cost(pairs, whitening, start.X, start.Z);
+  const double final_cost = Cost(pairs, whitening, X, Z, loss.get());
+  const double start_cost = Cost(pairs, whitening, start.X, start.Z, loss.get());
   result.status = Status::kOk;
   result.X = X;
   result.Z = Z;

@@ -41,6 +41,7 @@
 #ifndef AXZB_SOLVERS_ML_H_
 #define AXZB_SOLVERS_ML_H_
 
+#include <optional>
 #include <string>
 
 #include "axzb/problem.h"
@@ -48,6 +49,22 @@
 #include "axzb/solvers/kronecker.h"
 
 namespace axzb {
+
+// A robust loss on each pair's whitened squared residual s_i = |L_i^-1 e_i|^2
+// (chi-square with 6 degrees of freedom under the model), for fits that may
+// hold a few outliers (robust.h). The objective becomes sum_i rho(s_i):
+//   kNone    rho(s) = s, the (ML) objective; the default, and with it the
+//            results are those of the plain objective bit for bit;
+//   kHuber   rho(s) = s for s <= a^2, 2 a sqrt(s) - a^2 beyond (Ceres HuberLoss);
+//   kCauchy  rho(s) = a^2 log(1 + s / a^2) (Ceres CauchyLoss),
+// a = loss_scale. With a loss, LM runs with one residual block per pair
+// under the Ceres loss, and the Gauss-Newton polish weights each pair by
+// rho'(s_i) (iteratively reweighted least squares) and accepts a step only if
+// it lowers sum_i rho(s_i). The uncertainty is still the first-order
+// covariance of the plain objective (every pair weighted 1).
+enum class MlLoss { kNone, kHuber, kCauchy };
+const char* MlLossToString(MlLoss loss);  // "none", "huber", "cauchy"
+std::optional<MlLoss> StringToMlLoss(const std::string& name);
 
 struct MlOptions {
   // The closed-form start.
@@ -60,12 +77,16 @@ struct MlOptions {
   int polish_steps = 6;
   // Attach the first-order covariance (result.uncertainty).
   bool compute_uncertainty = true;
+  // The loss (MlLoss) and its scale a, in whitened units: pairs with
+  // s_i > a^2 are down-weighted. 4.1 = sqrt of the chi-square-6 quantile 0.99.
+  MlLoss loss = MlLoss::kNone;
+  double loss_scale = 4.1;
 
   bool IsValid(std::string* error) const;
 };
 
-// info keys: "start_cost", "final_cost" (half the (ML) objective at the
-// final weights), "iterations" (Ceres LM iterations), "polish_steps",
+// info keys: "start_cost", "final_cost" (half the (ML) objective, or half
+// sum_i rho(s_i) with a loss, at the final weights), "iterations" (Ceres LM iterations), "polish_steps",
 // "noise_estimated" (0/1) and, when 1, "estimated_rotation_sigma_deg",
 // "estimated_translation_sigma".
 CalibrationResult SolveMl(const Problem& problem, const MlOptions& options = {});
