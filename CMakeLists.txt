@@ -15,6 +15,9 @@ endif()
 option(AXZB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AXZB_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(AXZB_WITH_OPENCV "Compare against OpenCV in tests and benchmarks" ON)
+# Sanitizer and fuzzing builds (docs/fuzzing.md), each in its own build dir.
+set(AXZB_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+option(AXZB_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 
 include(GNUInstallDirs)
 
@@ -25,6 +28,20 @@ find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+if(AXZB_SANITIZE)
+  add_compile_options(-fsanitize=${AXZB_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${AXZB_SANITIZE})
+endif()
+if(AXZB_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AXZB_BUILD_FUZZERS needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation and sanitizers everywhere; fuzz/ links libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(src/axzb)
 add_subdirectory(tools)
@@ -44,6 +61,10 @@ endif()
 if(AXZB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(AXZB_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Package config so that find_package(axzb) works after cmake --install.

@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake libeigen3-dev libceres-dev libopencv-dev
           nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
-          libbenchmark-dev python3-matplotlib)
+          libbenchmark-dev python3-matplotlib
+          clang libclang-rt-14-dev)  # clang: the fuzzing build
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

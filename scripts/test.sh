@@ -1,6 +1,21 @@
 #!/usr/bin/env bash
-# Quick start, step 2: install what is missing, build, run the whole test suite.
+# Quick start, step 2: install what is missing, build, run the whole test
+# suite; then the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
+# (./build-san, clang), then a short fuzzing smoke run of the harnesses built
+# there. Fails at the first step that fails. See docs/fuzzing.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+jobs=$(nproc)
+
+# 1. The normal (Release) build and suite.
 scripts/setup.sh
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+# 2. The suite under ASan + UBSan: the first report fails its test.
+scripts/build_sanitized.sh
+ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1} \
+UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1} \
+  ctest --test-dir build-san --output-on-failure -j"$jobs"
+
+# 3. Fuzzing smoke run: each harness for 25 s from the committed corpus.
+fuzz/run.sh 25

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Configures and builds ./build-san: clang, AddressSanitizer +
+# UndefinedBehaviorSanitizer on every target, libFuzzer coverage
+# instrumentation, -O1 with line tables (docs/fuzzing.md). It holds the test
+# suite and the fuzz harnesses, so that CI compiles the tree twice in all
+# (./build and this), not three times. Needs clang (scripts/setup.sh).
+# Usage: scripts/build_sanitized.sh [TARGET...]   (default: everything)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+  -DAXZB_BUILD_FUZZERS=ON -DAXZB_BUILD_BENCHMARKS=OFF >/dev/null
+if [ $# -gt 0 ]; then
+  cmake --build build-san -j"$(nproc)" --target "$@"
+else
+  cmake --build build-san -j"$(nproc)"
+fi
