@@ -36,10 +36,11 @@ const Problem& Data(int n) {
 }
 
 // Station counts per method: the closed forms up to 10000 (to show linear
-// growth), iterative searches up to 1000.
+// growth), iterative searches up to 1000; n = 50 for the ml target (issue:
+// under 1 ms at n = 50).
 std::vector<int> Sizes(bool closed_form) {
-  if (closed_form) return {10, 100, 1000, 10000};
-  return {10, 100, 1000};
+  if (closed_form) return {10, 50, 100, 1000, 10000};
+  return {10, 50, 100, 1000};
 }
 
 // Records the real time per iteration of every run, by name.

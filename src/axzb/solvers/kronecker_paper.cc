@@ -1,7 +1,9 @@
 #include "axzb/solvers/kronecker_paper.h"
 
 #include <cmath>
+#include <utility>
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "axzb/so3.h"
@@ -20,8 +22,11 @@ CalibrationResult SolveKroneckerPaper(const std::vector<PosePair>& pairs) {
   for (size_t i = 0; i < pairs.size(); ++i) {
     D.middleRows<12>(12 * i) = KroneckerRows(pairs[i]);
   }
-  // Equation (11).
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(D, Eigen::ComputeThinV);
+  // Equation (11), through D = Q R (header).
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(std::move(D));
+  const Eigen::Matrix<double, kKronCols, kKronCols> R =
+      qr.matrixQR().topRows<kKronCols>().triangularView<Eigen::Upper>();
+  const Eigen::JacobiSVD<Eigen::Matrix<double, kKronCols, kKronCols>> svd(R, Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();  // descending
   const Eigen::VectorXd v = svd.matrixV().col(kKronCols - 1);
   CalibrationResult result;

@@ -2,11 +2,17 @@
 // reproducing its figure (SPEC.md section 2).
 //
 // Forms the 12n x 25 matrix D = [-b, C] of equation (10) (kronecker_system.h)
-// in the data's own units, takes its SVD (Eigen::BDCSVD), the right singular
-// vector v of the smallest singular value, y = v[1..24] / v[0] (11), and
+// in the data's own units, takes its SVD, the right singular vector v of the
+// smallest singular value, y = v[1..24] / v[0] (11), and
 // projects the R_X and R_Z blocks of y onto SO(3) (ProjectToSO3: SVD,
 // det +1; the paper stops before this step, CONTRACT.md asks for it). The
 // translations are y's, not re-solved.
+//
+// The SVD of the tall D is taken as that of its 25 x 25 triangular factor R
+// (D = Q R, Householder QR; Eigen::JacobiSVD of R): the same singular values
+// and right singular vectors, in O(n) time, where an SVD of D itself costs
+// O(n^2) beyond n ~ 100 (Eigen's BDCSVD measured 22 ms at n = 1000 and 333 ms
+// at n = 10000). Q is never formed.
 //
 // Depends on the length unit: the TLS weighs translation rows (in the user's
 // unit) against rotation rows (O(1)), so the same data in mm and in m give
