@@ -1,7 +1,7 @@
 #include "axzb/solvers/kronecker_paper.h"
 
+#include <algorithm>
 #include <cmath>
-#include <utility>
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -17,16 +17,24 @@ CalibrationResult SolveKroneckerPaper(const std::vector<PosePair>& pairs) {
   if (check.ok()) check = CheckObservable(pairs);
   if (!check.ok()) return Failure(check.status, check.message);
 
-  // Equation (10), stacked.
-  Eigen::MatrixXd D(12 * pairs.size(), kKronCols);
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    D.middleRows<12>(12 * i) = KroneckerRows(pairs[i]);
+  // Equations (10) and (11), through D = Q R (header): the triangular factor
+  // of the pairs so far is stacked on the next block of pairs' rows and
+  // factored again, so the working matrix stays in cache.
+  constexpr size_t kBlockPairs = 32;
+  using Kron = Eigen::Matrix<double, kKronCols, kKronCols>;
+  Kron R = Kron::Zero();
+  for (size_t first = 0; first < pairs.size(); first += kBlockPairs) {
+    const size_t count = std::min(kBlockPairs, pairs.size() - first);
+    const Eigen::Index top = first == 0 ? 0 : kKronCols;
+    Eigen::MatrixXd M(top + 12 * count, kKronCols);
+    if (top > 0) M.topRows<kKronCols>() = R;
+    for (size_t i = 0; i < count; ++i) {
+      M.middleRows<12>(top + 12 * i) = KroneckerRows(pairs[first + i]);
+    }
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(M);  // >= 36 rows: n >= 3
+    R = qr.matrixQR().topRows<kKronCols>().triangularView<Eigen::Upper>();
   }
-  // Equation (11), through D = Q R (header).
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(std::move(D));
-  const Eigen::Matrix<double, kKronCols, kKronCols> R =
-      qr.matrixQR().topRows<kKronCols>().triangularView<Eigen::Upper>();
-  const Eigen::JacobiSVD<Eigen::Matrix<double, kKronCols, kKronCols>> svd(R, Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Kron> svd(R, Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();  // descending
   const Eigen::VectorXd v = svd.matrixV().col(kKronCols - 1);
   CalibrationResult result;

@@ -9,10 +9,13 @@
 // translations are y's, not re-solved.
 //
 // The SVD of the tall D is taken as that of its 25 x 25 triangular factor R
-// (D = Q R, Householder QR; Eigen::JacobiSVD of R): the same singular values
-// and right singular vectors, in O(n) time, where an SVD of D itself costs
-// O(n^2) beyond n ~ 100 (Eigen's BDCSVD measured 22 ms at n = 1000 and 333 ms
-// at n = 10000). Q is never formed.
+// (D = Q R; Eigen::JacobiSVD of R): the same singular values and right
+// singular vectors. R is built by Householder QR over blocks of 32 pairs,
+// each block's rows stacked under the R of the blocks before (a
+// tall-skinny QR, as stable as one QR of D): O(n) time, O(1) working memory,
+// and no 12n x 25 matrix, whose SVD (Eigen's BDCSVD) grew from 0.6 ms at
+// n = 100 to 22 ms at n = 1000 and 333 ms at n = 10000 on this machine. Q
+// is never formed.
 //
 // Depends on the length unit: the TLS weighs translation rows (in the user's
 // unit) against rotation rows (O(1)), so the same data in mm and in m give
