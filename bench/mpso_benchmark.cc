@@ -40,14 +40,8 @@ namespace {
 
 using axzb::CalibrationResult;
 using axzb::MpsoOptions;
+using axzb::Median;
 using axzb::Simulation;
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
 
 struct Timed {
   CalibrationResult result;

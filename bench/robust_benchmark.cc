@@ -38,12 +38,7 @@ namespace {
 
 using axzb::CalibrationResult;
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+using axzb::Median;
 
 double Rms(const std::vector<double>& v) {
   double s = 0.0;

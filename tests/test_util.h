@@ -3,15 +3,18 @@
 #ifndef AXZB_TESTS_TEST_UTIL_H_
 #define AXZB_TESTS_TEST_UTIL_H_
 
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "axzb/metrics.h"
 #include "axzb/problem.h"
 #include "axzb/simulator.h"
 #include "axzb/so3.h"
+#include "axzb/uncertainty.h"
 
 namespace axzb::testing {
 
@@ -66,6 +69,27 @@ inline ::testing::AssertionResult IsProperRotation(const Eigen::Matrix3d& R, dou
   const double det = R.determinant();
   if (orth <= tol && std::abs(det - 1.0) <= tol) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "||R^T R - I|| = " << orth << ", det = " << det;
+}
+
+// The mean paper error of `solve` (Problem -> CalibrationResult) over the
+// mean Cramer-Rao bound of the same stations, on the paper's simulation with
+// Gaussian noise on A and B (case 4), n stations, seeds 1..trials. Fails the
+// calling test (and returns infinity) if a solve or a bound fails.
+template <typename Solve>
+double MeanPaperErrorOverBound(Solve solve, int n, int trials) {
+  double error = 0.0, bound = 0.0;
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(trials); ++seed) {
+    const Simulation sim = PaperData(n, NoiseCase::kOnBoth, seed, NoiseDistribution::kGaussian);
+    const Simulation exact = PaperData(n, NoiseCase::kNone, seed);
+    const StatusOr<Uncertainty> crb =
+        CramerRaoBound(exact.problem.pairs, sim.X_true, sim.Z_true, *sim.problem.noise);
+    const CalibrationResult r = solve(sim.problem);
+    EXPECT_TRUE(crb.ok() && r.ok()) << crb.check.message << r.message;
+    if (!crb.ok() || !r.ok()) return std::numeric_limits<double>::infinity();
+    error += CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true).paper_error;
+    bound += ExpectedPaperError(crb.value);
+  }
+  return error / bound;
 }
 
 }  // namespace axzb::testing

@@ -62,14 +62,6 @@ Eigen::Vector3d Canonical(const Eigen::Vector3d& v) {
   return v(k) < 0.0 ? Eigen::Vector3d(-v) : v;
 }
 
-double Median(std::vector<double> v) {
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  if (v.size() % 2 == 1) return v[mid];
-  const double upper = v[mid];
-  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + mid));
-}
-
 void MeasureMotion(const std::vector<PosePair>& used, Diagnostics* d) {
   std::vector<const PosePair*> stations;
   const size_t n = used.size();

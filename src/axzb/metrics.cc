@@ -1,5 +1,6 @@
 #include "axzb/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "axzb/so3.h"
@@ -53,6 +54,14 @@ PairResidual RmsResidual(const std::vector<PairResidual>& residuals) {
   rms.rotation_deg = std::sqrt(rms.rotation_deg / residuals.size());
   rms.translation = std::sqrt(rms.translation / residuals.size());
   return rms;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  const size_t h = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + h, v.end());
+  if (v.size() % 2 == 1) return v[h];
+  return 0.5 * (v[h] + *std::max_element(v.begin(), v.begin() + h));
 }
 
 }  // namespace axzb

@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "axzb/metrics.h"
 #include "axzb/random.h"
 #include "axzb/so3.h"
 #include "axzb/uncertainty.h"
@@ -69,14 +70,6 @@ std::vector<double> SquaredWhitenedResiduals(const std::vector<PosePair>& pairs,
 }
 
 namespace {
-
-double Median(std::vector<double> v) {
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  if (v.size() % 2 == 1) return v[mid];
-  const double upper = v[mid];
-  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + mid));
-}
 
 constexpr double kChiSquare3Median = 2.365973884375338;
 

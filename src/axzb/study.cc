@@ -21,6 +21,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "axzb/calibrate.h"
+#include "axzb/metrics.h"
 #include "axzb/random.h"
 #include "axzb/so3.h"
 #include "axzb/uncertainty.h"
@@ -44,14 +45,6 @@ bool HasRepeats(const std::vector<T>& v) {
 
 uint64_t DataSeed(uint64_t seed, int stations, int trial) {
   return DeriveSeed(DeriveSeed(seed, static_cast<uint64_t>(stations)), static_cast<uint64_t>(trial));
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + h, v.end());
-  if (v.size() % 2 == 1) return v[h];
-  return 0.5 * (v[h] + *std::max_element(v.begin(), v.begin() + h));
 }
 
 // The fields of TruthError by name, for loops over all five.

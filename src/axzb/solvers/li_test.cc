@@ -132,18 +132,9 @@ TEST(Li, RejectsDataWithoutALengthScale) {
 // same stations is 1.8 (59 on the inverted poses A^-1, B^-1, the
 // orientation li.h rejects).
 TEST(Li, MeanPaperErrorIsAFewTimesTheCramerRaoBound) {
-  double error = 0.0, bound = 0.0;
-  for (uint64_t seed = 1; seed <= 200; ++seed) {
-    const Simulation sim = PaperData(10, NoiseCase::kOnBoth, seed, NoiseDistribution::kGaussian);
-    const Simulation exact = PaperData(10, NoiseCase::kNone, seed);
-    const StatusOr<Uncertainty> crb =
-        CramerRaoBound(exact.problem.pairs, sim.X_true, sim.Z_true, *sim.problem.noise);
-    const CalibrationResult r = SolveLi(sim.problem);
-    ASSERT_TRUE(crb.ok() && r.ok()) << crb.check.message << r.message;
-    error += CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true).paper_error;
-    bound += ExpectedPaperError(crb.value);
-  }
-  EXPECT_LT(error / bound, 4.0);
+  EXPECT_LT(testing::MeanPaperErrorOverBound(
+                [](const Problem& p) { return SolveLi(p); }, 10, 200),
+            4.0);
 }
 
 TEST(Li, RejectsInvalidOptions) {

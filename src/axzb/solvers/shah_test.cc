@@ -116,18 +116,9 @@ TEST(Shah, RejectsHalfTurnsAboutThreePerpendicularAxes) {
 // same stations is 3.5 (18 on the inverted poses A^-1, B^-1, the
 // orientation shah.h rejects).
 TEST(Shah, MeanPaperErrorIsAFewTimesTheCramerRaoBound) {
-  double error = 0.0, bound = 0.0;
-  for (uint64_t seed = 1; seed <= 200; ++seed) {
-    const Simulation sim = PaperData(10, NoiseCase::kOnBoth, seed, NoiseDistribution::kGaussian);
-    const Simulation exact = PaperData(10, NoiseCase::kNone, seed);
-    const StatusOr<Uncertainty> crb =
-        CramerRaoBound(exact.problem.pairs, sim.X_true, sim.Z_true, *sim.problem.noise);
-    const CalibrationResult r = SolveShah(sim.problem);
-    ASSERT_TRUE(crb.ok() && r.ok()) << crb.check.message << r.message;
-    error += CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true).paper_error;
-    bound += ExpectedPaperError(crb.value);
-  }
-  EXPECT_LT(error / bound, 6.0);
+  EXPECT_LT(testing::MeanPaperErrorOverBound(
+                [](const Problem& p) { return SolveShah(p); }, 10, 200),
+            6.0);
 }
 
 TEST(Shah, RejectsInvalidOptions) {
