@@ -44,10 +44,14 @@ Eigen::Matrix3d Unvec(const Vector25& y, int start) {
 }
 
 // Steps 2-4 with translations divided by `length`, in the units of the
-// accumulation; returns X, Z in those units.
+// accumulation; returns X, Z in those units. A `rough` solve (only to size
+// |t_X| for the balance of a given noise model) skips the eigenvalues and
+// the rank test: inverse iteration on M + eps I, M positive semidefinite,
+// converges as (lambda_1 / lambda_2)^k, far below the 2% that |t_X| needs.
 CalibrationResult SolveBalanced(const KroneckerNormalEquations& normal,
                                 const Matrix25& rot_rows, const Matrix25& trans_rows,
-                                double length, const KroneckerOptions& options) {
+                                double length, const KroneckerOptions& options,
+                                bool rough = false) {
   // Dividing translations by `length` scales the translation rows by
   // f = 1 / length and the translation unknowns by 1 / f:
   // D_L = diag(I, f I) D diag(1, I, I / f).
@@ -59,10 +63,13 @@ CalibrationResult SolveBalanced(const KroneckerNormalEquations& normal,
   // Eigenvalues alone cost half of a full decomposition; the one
   // eigenvector needed comes from inverse iteration with a shift just below
   // lambda_1, which gains a factor ~1e-6 per step.
-  const Eigen::SelfAdjointEigenSolver<Matrix25> eig(M, Eigen::EigenvaluesOnly);
-  const Vector25& lambda = eig.eigenvalues();  // ascending
-  const double gap = std::max(lambda(1) - lambda(0), 1e-300);
-  const Eigen::LDLT<Matrix25> ldlt(M - (lambda(0) - 1e-6 * gap) * Matrix25::Identity());
+  Vector25 lambda = Vector25::Zero();  // ascending
+  double shift = -1e-12 * M.trace();
+  if (!rough) {
+    lambda = Eigen::SelfAdjointEigenSolver<Matrix25>(M, Eigen::EigenvaluesOnly).eigenvalues();
+    shift = lambda(0) - 1e-6 * std::max(lambda(1) - lambda(0), 1e-300);
+  }
+  const Eigen::LDLT<Matrix25> ldlt(M - shift * Matrix25::Identity());
   Vector25 v = Vector25::Ones().normalized();
   for (int k = 0; k < 8; ++k) {
     Vector25 next = ldlt.solve(v).normalized();
@@ -77,7 +84,7 @@ CalibrationResult SolveBalanced(const KroneckerNormalEquations& normal,
   result.info["smallest_singular_value"] = std::sqrt(std::max(0.0, lambda(0)));
   result.info["second_singular_value"] = std::sqrt(std::max(0.0, lambda(1)));
   result.info["homogeneous_weight"] = std::abs(v(kKronColB));
-  if (lambda(1) < options.rank_tolerance * lambda(kKronCols - 1)) {
+  if (!rough && lambda(1) < options.rank_tolerance * lambda(kKronCols - 1)) {
     return Failure(Status::kDegenerate,
                    "degenerate motion: the linear system of equation (10) is "
                    "rank-deficient; X and Z are not determined");
@@ -147,7 +154,16 @@ CalibrationResult SolveKronecker(const Problem& problem, const KroneckerOptions&
   const Matrix25 trans_rows = normal.TranslationRows();
 
   const double first_length = options.balance == KroneckerBalance::kNone ? 1.0 / L0 : 1.0;
-  CalibrationResult result = SolveBalanced(normal, rot_rows, trans_rows, first_length, options);
+  // With a noise model the first solve only sizes |t_X| for step 1, and the
+  // balanced solve follows: a rough one (SolveBalanced), redone in full if it
+  // fails or if no balanced solve follows after all (a zero model).
+  bool rough = options.balance == KroneckerBalance::kNoiseRatio && problem.noise.has_value();
+  CalibrationResult result =
+      SolveBalanced(normal, rot_rows, trans_rows, first_length, options, rough);
+  if (rough && !result.ok()) {
+    rough = false;
+    result = SolveBalanced(normal, rot_rows, trans_rows, first_length, options);
+  }
   if (result.ok() && options.balance == KroneckerBalance::kNoiseRatio) {
     // Step 1. The residual estimate is biased by the error of the solve it
     // comes from (an error in R_Z shows in the translation rows through
@@ -177,9 +193,11 @@ CalibrationResult SolveKronecker(const Problem& problem, const KroneckerOptions&
       CalibrationResult balanced = SolveBalanced(normal, rot_rows, trans_rows, length, options);
       if (!balanced.ok()) return balanced;
       result = balanced;
+      rough = false;
       if (problem.noise) break;  // |t_X| from the first solve is enough
     }
   }
+  if (rough) result = SolveBalanced(normal, rot_rows, trans_rows, first_length, options);
   if (!result.ok()) return result;
   result.X.translation *= L0;
   result.Z.translation *= L0;

@@ -14,7 +14,9 @@
 //     that of a rotation row. With a noise model (problem.h) to first order
 //       s_r^2 = 2/3 (sr_A^2 + sr_B^2),
 //       s_t^2 = st_A^2 + st_B^2 + 2/3 sr_A^2 |t_X|^2
-//     (sr rotation, st translation deviations; |t_X| from a first solve);
+//     (sr rotation, st translation deviations; |t_X| from a first, rough
+//     solve: inverse iteration without the eigenvalues, which |t_X| to 2%
+//     does not need);
 //     without one, s_t and s_r are the RMS residuals of the rows after a first
 //     solve. The first solve uses the characteristic length of the data
 //     (problem.h). On the paper's simulation L ~ 100 mm, where the data scale
