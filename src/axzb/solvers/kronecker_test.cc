@@ -119,6 +119,19 @@ TEST(Kronecker, ReportsItsDiagnostics) {
   EXPECT_GT(r.info.at("homogeneous_weight"), 0.0);
 }
 
+// A zero noise model gives no balance, so no balanced solve follows the
+// rough first one (kronecker.cc): the result must still be a full solve,
+// with its eigenvalues, and exact.
+TEST(Kronecker, ZeroNoiseModelStillGivesAFullSolve) {
+  const Simulation sim = PaperData(10, NoiseCase::kNone);
+  ASSERT_TRUE(sim.problem.noise.has_value());
+  const CalibrationResult r = SolveKronecker(sim.problem);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.info.at("second_singular_value"), 1e-3);
+  EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-9);
+  EXPECT_LT(TranslationError(r.Z, sim.Z_true), 1e-9 * sim.Z_true.translation.norm());
+}
+
 TEST(Kronecker, SmallHomogeneousWeightIsAnError) {
   const Simulation sim = PaperData(10, NoiseCase::kOnA);
   KroneckerOptions o;
