@@ -101,12 +101,7 @@ RotationDetermination Determination(const Eigen::Matrix3d& C_w) {
 void MeasureInformation(const std::vector<PosePair>& used, const Rigid3& X, const Rigid3& Z,
                         const NoiseModel& noise, Diagnostics* d) {
   using Matrix12d = Eigen::Matrix<double, 12, 12>;
-  Matrix12d F = Matrix12d::Zero();
-  for (const PosePair& pair : used) {
-    const PairLinearization lin = LinearizePair(pair, X, Z);
-    const Eigen::LLT<Matrix6d> S(ResidualCovariance(lin.noise_b_jacobian, noise));
-    F.noalias() += lin.jacobian.transpose() * S.solve(lin.jacobian);
-  }
+  const Matrix12d F = InformationMatrix(used, X, Z, noise);
   const Eigen::Matrix<double, 12, 1> scale = F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Matrix12d Fn = scale.asDiagonal() * F * scale.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Matrix12d> eig(Fn);
@@ -184,7 +179,11 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
   MeasureMotion(used, &d);
   MeasureInformation(used, X, Z, d.noise, &d);
   d.residuals = PairResiduals(pairs, X, Z);
-  d.rms = RmsResidual(PairResiduals(used, X, Z));
+  std::vector<PairResidual> used_residuals;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (use[i]) used_residuals.push_back(d.residuals[i]);
+  }
+  d.rms = RmsResidual(used_residuals);
   const std::vector<double> d2 = SquaredWhitenedResiduals(pairs, X, Z, d.noise);
   std::vector<double> used_d, used_d2;
   for (size_t i = 0; i < pairs.size(); ++i) {

@@ -106,6 +106,19 @@ Matrix6d ResidualCovariance(const Matrix6d& noise_b_jacobian, const NoiseModel& 
   return CovarianceOf(noise_b_jacobian, Floored(noise, length));
 }
 
+Eigen::Matrix<double, 12, 12> InformationMatrix(const std::vector<PosePair>& pairs,
+                                                const Rigid3& X, const Rigid3& Z,
+                                                const NoiseModel& noise) {
+  const NoiseModel floored = Floored(noise, std::max(X.translation.norm(), CharacteristicLength(pairs)));
+  Eigen::Matrix<double, 12, 12> F = Eigen::Matrix<double, 12, 12>::Zero();
+  for (const PosePair& pair : pairs) {
+    const PairLinearization lin = LinearizePair(pair, X, Z);
+    const Eigen::LLT<Matrix6d> S(CovarianceOf(lin.noise_b_jacobian, floored));
+    F.noalias() += lin.jacobian.transpose().lazyProduct(S.solve(lin.jacobian));
+  }
+  return F;
+}
+
 StatusOr<Uncertainty> FirstOrderCovariance(const std::vector<PosePair>& pairs,
                                            const Rigid3& X, const Rigid3& Z,
                                            const NoiseModel& noise) {
@@ -118,13 +131,7 @@ StatusOr<Uncertainty> FirstOrderCovariance(const std::vector<PosePair>& pairs,
     out.check = check;
     return out;
   }
-  const NoiseModel floored = Floored(noise, std::max(X.translation.norm(), CharacteristicLength(pairs)));
-  Eigen::Matrix<double, 12, 12> F = Eigen::Matrix<double, 12, 12>::Zero();
-  for (const PosePair& pair : pairs) {
-    const PairLinearization lin = LinearizePair(pair, X, Z);
-    const Eigen::LLT<Matrix6d> S(CovarianceOf(lin.noise_b_jacobian, floored));
-    F.noalias() += lin.jacobian.transpose().lazyProduct(S.solve(lin.jacobian));
-  }
+  const Eigen::Matrix<double, 12, 12> F = InformationMatrix(pairs, X, Z, noise);
   // Singular F, judged scale-free: the data do not determine X and Z.
   const Eigen::Matrix<double, 12, 1> d = F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::Matrix<double, 12, 12> Fn = d.asDiagonal() * F * d.asDiagonal();

@@ -55,7 +55,14 @@ Matrix6d NoiseBJacobian(const PosePair& pair, const Rigid3& X, const Rigid3& Z);
 // S_i = Sigma_A + J_Bi Sigma_B J_Bi^T (zero levels floored, see above).
 Matrix6d ResidualCovariance(const Matrix6d& noise_b_jacobian, const NoiseModel& noise);
 
-// C = (sum_i J_i^T S_i^-1 J_i)^-1 at (X, Z). Fails with kDegenerate when F is
+// F = sum_i J_i^T S_i^-1 J_i at (X, Z): the information matrix, in the order
+// (w_X, v_X, w_Z, v_Z), zero levels floored. No checks: the inputs must be
+// valid (FirstOrderCovariance checks them); F may be singular.
+Eigen::Matrix<double, 12, 12> InformationMatrix(const std::vector<PosePair>& pairs,
+                                                const Rigid3& X, const Rigid3& Z,
+                                                const NoiseModel& noise);
+
+// C = F^-1 = (sum_i J_i^T S_i^-1 J_i)^-1 at (X, Z). Fails with kDegenerate when F is
 // singular (the data do not determine X and Z), kInvalidInput on a bad noise
 // model or pairs.
 StatusOr<Uncertainty> FirstOrderCovariance(const std::vector<PosePair>& pairs,
