@@ -31,9 +31,9 @@
 #include <string>
 #include <vector>
 
-#include "axzb/method.h"
-#include "axzb/metrics.h"
-#include "axzb/simulator.h"
+#include "axzb/calibration/method.h"
+#include "axzb/model/metrics.h"
+#include "axzb/simulation/simulator.h"
 #include "axzb/solvers/mpso.h"
 
 namespace {

@@ -28,11 +28,12 @@
 
 #include <Eigen/Cholesky>
 
-#include "axzb/method.h"
-#include "axzb/metrics.h"
-#include "axzb/robust.h"
-#include "axzb/simulator.h"
-#include "axzb/uncertainty.h"
+#include "axzb/calibration/method.h"
+#include "axzb/calibration/robust.h"
+#include "axzb/model/metrics.h"
+#include "axzb/model/uncertainty.h"
+#include "axzb/simulation/outliers.h"
+#include "axzb/simulation/simulator.h"
 
 namespace {
 

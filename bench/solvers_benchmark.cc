@@ -12,8 +12,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "axzb/method.h"
-#include "axzb/simulator.h"
+#include "axzb/calibration/method.h"
+#include "axzb/simulation/simulator.h"
 #ifdef AXZB_WITH_OPENCV
 #include "reference/opencv_reference.h"
 #endif

@@ -2,6 +2,6 @@
 # compiles everything with coverage and ASan/UBSan; these link libFuzzer.
 foreach(harness parse_fuzzer calibrate_fuzzer)
   add_executable(${harness} ${harness}.cc)
-  target_link_libraries(${harness} PRIVATE axzb)
+  target_link_libraries(${harness} PRIVATE axzb axzb_app)
   target_link_options(${harness} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <string>
 
-#include "axzb/calibrate.h"
-#include "axzb/json_io.h"
-#include "axzb/method.h"
+#include "axzb/app/json_io.h"
+#include "axzb/calibration/calibrate.h"
+#include "axzb/calibration/method.h"
 #include "fuzz_util.h"
 
 namespace {

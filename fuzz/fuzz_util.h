@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "axzb/rigid3.h"
+#include "axzb/core/rigid3.h"
 
 namespace axzb::fuzz {
 

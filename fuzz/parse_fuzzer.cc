@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "axzb/json_io.h"
-#include "axzb/validate.h"
+#include "axzb/app/json_io.h"
+#include "axzb/core/validate.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -20,8 +20,8 @@
 
 #include <vector>
 
-#include "axzb/problem.h"
-#include "axzb/rigid3.h"
+#include "axzb/core/problem.h"
+#include "axzb/core/rigid3.h"
 
 namespace axzb::reference {
 

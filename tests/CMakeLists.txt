@@ -8,7 +8,7 @@ list(FILTER AXZB_SUITE_TESTS EXCLUDE REGEX "cli_test\\.cc$")
 
 add_executable(axzb_tests ${AXZB_UNIT_TESTS} ${AXZB_SUITE_TESTS})
 target_include_directories(axzb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(axzb_tests PRIVATE axzb GTest::gtest GTest::gmock GTest::gtest_main
+target_link_libraries(axzb_tests PRIVATE axzb axzb_simulation axzb_app GTest::gtest GTest::gmock GTest::gtest_main
   nlohmann_json::nlohmann_json)
 if(AXZB_WITH_OPENCV)
   target_link_libraries(axzb_tests PRIVATE axzb_opencv_reference)
@@ -17,10 +17,18 @@ endif()
 gtest_discover_tests(axzb_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(axzb_cli_tests cli_test.cc)
-target_link_libraries(axzb_cli_tests PRIVATE axzb GTest::gtest GTest::gtest_main
+target_link_libraries(axzb_cli_tests PRIVATE axzb axzb_simulation axzb_app GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json)
 target_compile_definitions(axzb_cli_tests PRIVATE
   AXZB_CLI_PATH="$<TARGET_FILE:axzb_cli>"
   AXZB_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(axzb_cli_tests axzb_cli)
 gtest_discover_tests(axzb_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The install prefix holds only public headers, and each compiles alone.
+get_target_property(AXZB_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME Install.PublicHeadersCompileAlone
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_headers_prefix
+          -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INCLUDE=${AXZB_EIGEN_INCLUDE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_headers_test.cmake)

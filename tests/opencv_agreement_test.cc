@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/method.h"
-#include "axzb/so3.h"
+#include "axzb/calibration/method.h"
+#include "axzb/core/so3.h"
 #include "reference/opencv_reference.h"
 #include "test_util.h"
 

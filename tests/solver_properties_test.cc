@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/method.h"
-#include "axzb/metrics.h"
+#include "axzb/calibration/method.h"
+#include "axzb/model/metrics.h"
 #include "test_util.h"
 
 namespace axzb {

@@ -10,11 +10,11 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
-#include "axzb/metrics.h"
-#include "axzb/problem.h"
-#include "axzb/simulator.h"
-#include "axzb/so3.h"
-#include "axzb/uncertainty.h"
+#include "axzb/core/problem.h"
+#include "axzb/core/so3.h"
+#include "axzb/model/metrics.h"
+#include "axzb/model/uncertainty.h"
+#include "axzb/simulation/simulator.h"
 
 namespace axzb::testing {
 
@@ -83,7 +83,7 @@ double MeanPaperErrorOverBound(Solve solve, int n, int trials) {
     const Simulation exact = PaperData(n, NoiseCase::kNone, seed);
     const StatusOr<Uncertainty> crb =
         CramerRaoBound(exact.problem.pairs, sim.X_true, sim.Z_true, *sim.problem.noise);
-    const CalibrationResult r = solve(sim.problem);
+    const auto r = solve(sim.problem);
     EXPECT_TRUE(crb.ok() && r.ok()) << crb.check.message << r.message;
     if (!crb.ok() || !r.ok()) return std::numeric_limits<double>::infinity();
     error += CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true).paper_error;

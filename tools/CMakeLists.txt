@@ -2,7 +2,7 @@ file(GLOB AXZB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(axzb_cli ${AXZB_CLI_SOURCES})
 set_target_properties(axzb_cli PROPERTIES OUTPUT_NAME axzb
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(axzb_cli PRIVATE axzb CLI11::CLI11)
+target_link_libraries(axzb_cli PRIVATE axzb axzb_simulation axzb_app CLI11::CLI11)
 install(TARGETS axzb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # axzb study draws its plots with scripts/plot_study.py: installed to
 # share/axzb/, found there relative to the binary, else in this source tree.

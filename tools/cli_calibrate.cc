@@ -2,9 +2,9 @@
 #include <iostream>
 #include <memory>
 
-#include "axzb/calibrate.h"
-#include "axzb/json_io.h"
-#include "axzb/method.h"
+#include "axzb/app/json_io.h"
+#include "axzb/calibration/calibrate.h"
+#include "axzb/calibration/method.h"
 #include "cli_common.h"
 
 namespace axzb::cli {

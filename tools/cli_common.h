@@ -10,7 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "axzb/simulator.h"
+#include "axzb/simulation/simulator.h"
 
 namespace axzb::cli {
 

@@ -2,11 +2,12 @@
 #include <cstdio>
 #include <memory>
 
-#include "axzb/calibrate.h"
-#include "axzb/json_io.h"
-#include "axzb/method.h"
-#include "axzb/metrics.h"
-#include "axzb/robust.h"
+#include "axzb/app/json_io.h"
+#include "axzb/calibration/calibrate.h"
+#include "axzb/calibration/method.h"
+#include "axzb/calibration/robust.h"
+#include "axzb/model/metrics.h"
+#include "axzb/simulation/outliers.h"
 #include "cli_common.h"
 
 namespace axzb::cli {

@@ -19,7 +19,7 @@
 #include <iostream>
 #include <memory>
 
-#include "axzb/study.h"
+#include "axzb/app/study.h"
 #include "cli_common.h"
 
 namespace axzb::cli {

@@ -1,24 +1,54 @@
-# The library: every .cc under src/axzb except the tests.
-file(GLOB_RECURSE AXZB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER AXZB_SOURCES EXCLUDE REGEX "_test\\.cc$")
-file(GLOB_RECURSE AXZB_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.h)
+# The libraries, one per group of layers (DEVELOPING.md draws them):
+#   axzb             core, numerics, model, solvers, calibration: the
+#                    calibration library (no file I/O, no processes)
+#   axzb_simulation  robot kinematics, the paper's simulator, outliers
+#   axzb_app         the JSON formats, files, the paper's experiment (study)
+# Every .cc of a layer's folder is picked up by a glob; *_test.cc files go
+# into the test binary instead (tests/CMakeLists.txt).
+function(axzb_layer_sources out)
+  set(sources)
+  foreach(dir ${ARGN})
+    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
+    list(APPEND sources ${found})
+  endforeach()
+  list(FILTER sources EXCLUDE REGEX "_test\\.cc$")
+  set(${out} ${sources} PARENT_SCOPE)
+endfunction()
 
+axzb_layer_sources(AXZB_SOURCES core numerics model solvers calibration)
 add_library(axzb ${AXZB_SOURCES})
 add_library(axzb::axzb ALIAS axzb)
 target_include_directories(axzb PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(axzb
-  PUBLIC Eigen3::Eigen
-  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Ceres::ceres Threads::Threads)
+target_link_libraries(axzb PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres Threads::Threads)
 target_compile_features(axzb PUBLIC cxx_std_17)
 
-install(TARGETS axzb EXPORT axzbTargets
+axzb_layer_sources(AXZB_SIMULATION_SOURCES simulation)
+add_library(axzb_simulation ${AXZB_SIMULATION_SOURCES})
+add_library(axzb::simulation ALIAS axzb_simulation)
+set_target_properties(axzb_simulation PROPERTIES EXPORT_NAME simulation)
+target_link_libraries(axzb_simulation PUBLIC axzb)
+
+axzb_layer_sources(AXZB_APP_SOURCES app)
+add_library(axzb_app ${AXZB_APP_SOURCES})
+add_library(axzb::app ALIAS axzb_app)
+set_target_properties(axzb_app PROPERTIES EXPORT_NAME app)
+target_link_libraries(axzb_app PUBLIC axzb axzb_simulation
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Threads::Threads)
+
+install(TARGETS axzb axzb_simulation axzb_app EXPORT axzbTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# Only the public headers are installed: every folder but numerics/ and
+# anything under an internal/ folder (tests/install_headers_test.cmake
+# compiles each installed header on its own).
+file(GLOB_RECURSE AXZB_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.h)
 foreach(header ${AXZB_HEADERS})
-  if(NOT header MATCHES "_test")
-    get_filename_component(dir ${header} DIRECTORY)
-    install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/axzb/${dir})
+  if(header MATCHES "(^|/)internal/" OR header MATCHES "^numerics/")
+    continue()
   endif()
+  get_filename_component(dir ${header} DIRECTORY)
+  install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/axzb/${dir})
 endforeach()

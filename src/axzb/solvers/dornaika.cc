@@ -5,9 +5,9 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
-#include "axzb/so3.h"
+#include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
 #include "axzb/solvers/zhuang.h"
-#include "axzb/validate.h"
 
 namespace axzb {
 

@@ -5,7 +5,7 @@
 #include <ceres/ceres.h>
 #include <Eigen/Geometry>
 
-#include "axzb/validate.h"
+#include "axzb/core/validate.h"
 
 namespace axzb {
 

@@ -43,10 +43,10 @@
 #include <string>
 #include <vector>
 
-#include "axzb/problem.h"
-#include "axzb/result.h"
-#include "axzb/rigid3.h"
+#include "axzb/core/problem.h"
+#include "axzb/core/rigid3.h"
 #include "axzb/solvers/dornaika.h"
+#include "axzb/solvers/result.h"
 #include "axzb/solvers/zhuang.h"
 
 namespace axzb {

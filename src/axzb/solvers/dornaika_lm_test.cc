@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/metrics.h"
-#include "axzb/random.h"
+#include "axzb/core/random.h"
+#include "axzb/model/metrics.h"
 #include "axzb/solvers/zhuang.h"
 #include "test_util.h"
 

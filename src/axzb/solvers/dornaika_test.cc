@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/metrics.h"
+#include "axzb/core/validate.h"
+#include "axzb/model/metrics.h"
 #include "axzb/solvers/kronecker.h"
 #include "axzb/solvers/zhuang.h"
-#include "axzb/validate.h"
 #include "test_util.h"
 
 namespace axzb {

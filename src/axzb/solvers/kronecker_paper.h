@@ -29,8 +29,8 @@
 
 #include <vector>
 
-#include "axzb/problem.h"
-#include "axzb/result.h"
+#include "axzb/core/problem.h"
+#include "axzb/solvers/result.h"
 
 namespace axzb {
 

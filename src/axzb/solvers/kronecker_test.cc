@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "axzb/model/metrics.h"
+#include "axzb/solvers/internal/kronecker_system.h"
 #include "axzb/solvers/kronecker_paper.h"
-#include "axzb/metrics.h"
-#include "axzb/solvers/kronecker_system.h"
 #include "test_util.h"
 
 namespace axzb {

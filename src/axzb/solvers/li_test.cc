@@ -5,11 +5,11 @@
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
-#include "axzb/metrics.h"
-#include "axzb/simulator.h"
-#include "axzb/so3.h"
-#include "axzb/solvers/kronecker_system.h"
-#include "axzb/uncertainty.h"
+#include "axzb/core/so3.h"
+#include "axzb/model/metrics.h"
+#include "axzb/model/uncertainty.h"
+#include "axzb/simulation/simulator.h"
+#include "axzb/solvers/internal/kronecker_system.h"
 #include "test_util.h"
 
 namespace axzb {

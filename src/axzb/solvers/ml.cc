@@ -10,9 +10,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
-#include "axzb/so3.h"
-#include "axzb/uncertainty.h"
-#include "axzb/validate.h"
+#include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
+#include "axzb/model/uncertainty.h"
 
 namespace axzb {
 

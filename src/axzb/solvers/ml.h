@@ -44,9 +44,9 @@
 #include <optional>
 #include <string>
 
-#include "axzb/problem.h"
-#include "axzb/result.h"
+#include "axzb/core/problem.h"
 #include "axzb/solvers/kronecker.h"
+#include "axzb/solvers/result.h"
 
 namespace axzb {
 

@@ -3,9 +3,9 @@
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
-#include "axzb/metrics.h"
+#include "axzb/model/metrics.h"
+#include "axzb/model/uncertainty.h"
 #include "axzb/solvers/kronecker_paper.h"
-#include "axzb/uncertainty.h"
 #include "test_util.h"
 
 namespace axzb {

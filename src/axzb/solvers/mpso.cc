@@ -11,10 +11,10 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
-#include "axzb/random.h"
-#include "axzb/so3.h"
-#include "axzb/solvers/kronecker_system.h"
-#include "axzb/validate.h"
+#include "axzb/core/random.h"
+#include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
+#include "axzb/solvers/internal/kronecker_system.h"
 
 namespace axzb {
 

@@ -140,10 +140,10 @@
 
 #include <Eigen/Core>
 
-#include "axzb/problem.h"
-#include "axzb/result.h"
-#include "axzb/rigid3.h"
-#include "axzb/status.h"
+#include "axzb/core/problem.h"
+#include "axzb/core/rigid3.h"
+#include "axzb/core/status.h"
+#include "axzb/solvers/result.h"
 
 namespace axzb {
 

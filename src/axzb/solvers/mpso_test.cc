@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/method.h"
-#include "axzb/metrics.h"
+#include "axzb/calibration/method.h"
+#include "axzb/model/metrics.h"
 #include "test_util.h"
 
 namespace axzb {

@@ -8,8 +8,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "axzb/so3.h"
-#include "axzb/validate.h"
+#include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
 
 namespace axzb {
 

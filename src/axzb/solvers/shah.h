@@ -49,8 +49,8 @@
 
 #include <string>
 
-#include "axzb/problem.h"
-#include "axzb/result.h"
+#include "axzb/core/problem.h"
+#include "axzb/solvers/result.h"
 
 namespace axzb {
 

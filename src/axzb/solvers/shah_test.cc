@@ -5,10 +5,10 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
-#include "axzb/metrics.h"
-#include "axzb/simulator.h"
-#include "axzb/so3.h"
-#include "axzb/uncertainty.h"
+#include "axzb/core/so3.h"
+#include "axzb/model/metrics.h"
+#include "axzb/model/uncertainty.h"
+#include "axzb/simulation/simulator.h"
 #include "test_util.h"
 
 namespace axzb {

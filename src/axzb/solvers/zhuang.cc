@@ -7,8 +7,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 
-#include "axzb/so3.h"
-#include "axzb/validate.h"
+#include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
 
 namespace axzb {
 

@@ -71,8 +71,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "axzb/problem.h"
-#include "axzb/result.h"
+#include "axzb/core/problem.h"
+#include "axzb/solvers/result.h"
 
 namespace axzb {
 

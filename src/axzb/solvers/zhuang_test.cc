@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/metrics.h"
+#include "axzb/model/metrics.h"
 #include "axzb/solvers/dornaika.h"
 #include "axzb/solvers/kronecker.h"
 #include "test_util.h"

@@ -1,0 +1,313 @@
+#include "axzb/app/json_io.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
+#include "axzb/model/metrics.h"
+
+namespace axzb {
+
+using nlohmann::json;
+
+namespace {
+
+Check Invalid(const std::string& message) {
+  return Check::Fail(Status::kInvalidInput, message);
+}
+
+StatusOr<Eigen::Matrix4d> ParseMatrix4(const json& j, const std::string& where) {
+  StatusOr<Eigen::Matrix4d> out;
+  const std::string shape = where + ": must be a 4x4 array of numbers (row-major, [[r11, r12, r13, t1], ...])";
+  if (!j.is_array() || j.size() != 4) {
+    out.check = Invalid(shape + (j.is_array() ? ", got " + std::to_string(j.size()) + " rows" : ""));
+    return out;
+  }
+  for (int r = 0; r < 4; ++r) {
+    const json& row = j[r];
+    if (!row.is_array() || row.size() != 4) {
+      out.check = Invalid(shape + ", row " + std::to_string(r) +
+                          (row.is_array() ? " has " + std::to_string(row.size()) + " entries"
+                                          : " is not an array"));
+      return out;
+    }
+    for (int c = 0; c < 4; ++c) {
+      if (!row[c].is_number()) {
+        out.check = Invalid(where + "[" + std::to_string(r) + "][" + std::to_string(c) +
+                            "]: must be a number, got " + std::string(row[c].type_name()));
+        return out;
+      }
+      out.value(r, c) = row[c].get<double>();
+    }
+  }
+  out.check = CheckHomogeneous(out.value, where);
+  return out;
+}
+
+StatusOr<NoiseLevel> ParseNoiseLevel(const json& j, const std::string& where) {
+  StatusOr<NoiseLevel> out;
+  if (!j.is_object()) {
+    out.check = Invalid(where + ": must be an object {\"rotation_deg\": s, \"translation\": s}");
+    return out;
+  }
+  double values[2] = {0.0, 0.0};
+  const char* keys[2] = {"rotation_deg", "translation"};
+  for (int k = 0; k < 2; ++k) {
+    const auto it = j.find(keys[k]);
+    if (it == j.end() || !it->is_number()) {
+      out.check = Invalid(where + "." + keys[k] + ": missing or not a number");
+      return out;
+    }
+    values[k] = it->get<double>();
+    if (!std::isfinite(values[k]) || values[k] < 0.0) {
+      out.check = Invalid(where + "." + keys[k] + ": must be a finite number >= 0");
+      return out;
+    }
+  }
+  out.value.rotation_rad = values[0] * kRadPerDeg;
+  out.value.translation = values[1];
+  return out;
+}
+
+json MatrixToJson(const Eigen::Matrix4d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) {
+    json row = json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json NoiseLevelToJson(const NoiseLevel& level) {
+  return {{"rotation_deg", level.rotation_rad * kDegPerRad},
+          {"translation", level.translation}};
+}
+
+json Vector3ToJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json RotationDeterminationToJson(const RotationDetermination& r) {
+  json out;
+  out["worst_sigma_deg"] = r.worst_sigma_deg;
+  out["best_sigma_deg"] = r.best_sigma_deg;
+  out["worst_axis"] = Vector3ToJson(r.worst_axis);
+  out["ratio"] = r.ratio;
+  return out;
+}
+
+// Infinite values (a singular information matrix) are written as null.
+json DiagnosticsToJson(const Diagnostics& d) {
+  json out;
+  out["num_pairs"] = d.num_pairs;
+  out["num_used"] = d.num_used;
+  out["max_relative_rotation_deg"] = d.max_relative_rotation_deg;
+  out["min_relative_rotation_deg"] = d.min_relative_rotation_deg;
+  out["rotation_spread_deg"] = Vector3ToJson(d.rotation_spread_deg);
+  out["axis_spread_deg"] = d.axis_spread_deg;
+  out["dominant_axis"] = Vector3ToJson(d.dominant_axis);
+  out["information_condition"] = d.information_condition;
+  out["X"] = RotationDeterminationToJson(d.X);
+  out["Z"] = RotationDeterminationToJson(d.Z);
+  out["noise"] = {{"estimated", d.noise_estimated},
+                  {"A", NoiseLevelToJson(d.noise.A)},
+                  {"B", NoiseLevelToJson(d.noise.B)}};
+  out["rms_rotation_deg"] = d.rms.rotation_deg;
+  out["rms_translation"] = d.rms.translation;
+  out["whitened_residuals"] = d.whitened;
+  out["median_whitened_residual"] = d.median_whitened;
+  out["noise_model_ratio"] = d.noise_model_ratio;
+  out["convention"] = {{"as_given", d.convention.as_given},
+                       {"invert_A", d.convention.invert_A},
+                       {"invert_B", d.convention.invert_B}};
+  return out;
+}
+
+}  // namespace
+
+StatusOr<Problem> ParseProblemJson(const std::string& text) {
+  StatusOr<Problem> out;
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    // nlohmann's messages start with "[json.exception.parse_error.101] ".
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
+      what = what.substr(bracket + 2);
+    }
+    out.check = Invalid("malformed JSON: " + what);
+    return out;
+  }
+  if (!doc.is_object()) {
+    out.check = Invalid("input: the top level must be a JSON object with a \"pairs\" array");
+    return out;
+  }
+  const auto pairs = doc.find("pairs");
+  if (pairs == doc.end() || !pairs->is_array()) {
+    out.check = Invalid("input: missing \"pairs\": an array of {\"A\": 4x4, \"B\": 4x4}");
+    return out;
+  }
+  for (size_t i = 0; i < pairs->size(); ++i) {
+    const json& p = (*pairs)[i];
+    const std::string where = "pairs[" + std::to_string(i) + "]";
+    if (!p.is_object()) {
+      out.check = Invalid(where + ": must be an object {\"A\": 4x4, \"B\": 4x4}");
+      return out;
+    }
+    PosePair pair;
+    for (const char* key : {"A", "B"}) {
+      const auto m = p.find(key);
+      if (m == p.end()) {
+        out.check = Invalid(where + ": missing \"" + key + "\"");
+        return out;
+      }
+      const StatusOr<Eigen::Matrix4d> matrix = ParseMatrix4(*m, where + "." + key);
+      if (!matrix.ok()) {
+        out.check = matrix.check;
+        return out;
+      }
+      (key[0] == 'A' ? pair.A : pair.B) = Rigid3::FromMatrix(matrix.value);
+    }
+    out.value.pairs.push_back(pair);
+  }
+  const auto noise = doc.find("noise");
+  if (noise != doc.end() && !noise->is_null()) {
+    if (!noise->is_object()) {
+      out.check = Invalid("noise: must be an object {\"A\": {...}, \"B\": {...}}");
+      return out;
+    }
+    NoiseModel model;
+    for (const char* side : {"A", "B"}) {
+      const auto s = noise->find(side);
+      if (s == noise->end()) continue;  // a side left out is exact
+      const StatusOr<NoiseLevel> level = ParseNoiseLevel(*s, std::string("noise.") + side);
+      if (!level.ok()) {
+        out.check = level.check;
+        return out;
+      }
+      (side[0] == 'A' ? model.A : model.B) = level.value;
+    }
+    out.value.noise = model;
+  }
+  return out;
+}
+
+StatusOr<std::string> ReadTextFile(const std::string& path) {
+  StatusOr<std::string> out;
+  if (path == "-") {
+    out.value.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    return out;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    out.check = Invalid("cannot read '" + path + "': " + std::strerror(errno));
+    return out;
+  }
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) {
+    out.check = Invalid("cannot read '" + path + "': read error");
+    return out;
+  }
+  out.value = s.str();
+  return out;
+}
+
+Check WriteTextFile(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::cout << text;
+    std::cout.flush();
+    return std::cout ? Check::Ok() : Invalid("cannot write to standard output");
+  }
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) return Invalid("cannot write '" + path + "': " + std::strerror(errno));
+  return Check::Ok();
+}
+
+std::string ReportToJson(const CalibrationReport& report, Method method) {
+  const CalibrationResult& r = report.result;
+  json out;
+  out["method"] = MethodToString(method);
+  out["status"] = StatusToString(r.status);
+  out["X"] = MatrixToJson(r.X.ToMatrix());
+  out["Z"] = MatrixToJson(r.Z.ToMatrix());
+  out["solve_seconds"] = report.solve_seconds;
+  const PairResidual rms = RmsResidual(r.residuals);
+  json per_pair = json::array();
+  for (const PairResidual& p : r.residuals) {
+    per_pair.push_back({{"rotation_deg", p.rotation_deg}, {"translation", p.translation}});
+  }
+  out["residuals"] = {{"rms_rotation_deg", rms.rotation_deg},
+                      {"rms_translation", rms.translation},
+                      {"pairs", per_pair}};
+  out["info"] = json::object();
+  for (const auto& [key, value] : r.info) out["info"][key] = value;
+  out["warnings"] = r.warnings;
+  out["diagnostics"] = DiagnosticsToJson(report.diagnostics);
+  if (r.inliers) out["inliers"] = *r.inliers;
+  if (r.uncertainty) {
+    const Uncertainty& u = *r.uncertainty;
+    json cov = json::array();
+    for (int i = 0; i < 12; ++i) {
+      json row = json::array();
+      for (int j = 0; j < 12; ++j) row.push_back(u.covariance(i, j));
+      cov.push_back(row);
+    }
+    out["uncertainty"] = {
+        {"X", {{"rotation_deg", u.x_rotation_deg()}, {"translation", u.x_translation()}}},
+        {"Z", {{"rotation_deg", u.z_rotation_deg()}, {"translation", u.z_translation()}}},
+        {"covariance", cov}};
+  }
+  return out.dump(2) + "\n";
+}
+
+std::string SimulationToJson(const Simulation& simulation,
+                             const SimulationOptions& options, double unit_scale,
+                             const std::string& unit_name, const std::vector<bool>& outliers) {
+  json pairs = json::array();
+  for (const PosePair& pair : ScaleTranslations(simulation.problem.pairs, unit_scale)) {
+    pairs.push_back({{"A", MatrixToJson(pair.A.ToMatrix())},
+                     {"B", MatrixToJson(pair.B.ToMatrix())}});
+  }
+  auto scaled = [unit_scale](Rigid3 t) {
+    t.translation *= unit_scale;
+    return t;
+  };
+  json out;
+  out["pairs"] = pairs;
+  if (simulation.problem.noise) {
+    NoiseModel noise = *simulation.problem.noise;
+    noise.A.translation *= unit_scale;
+    noise.B.translation *= unit_scale;
+    out["noise"] = {{"A", NoiseLevelToJson(noise.A)}, {"B", NoiseLevelToJson(noise.B)}};
+  }
+  out["truth"] = {{"X", MatrixToJson(scaled(simulation.X_true).ToMatrix())},
+                  {"Z", MatrixToJson(scaled(simulation.Z_true).ToMatrix())}};
+  if (!outliers.empty()) out["truth"]["outliers"] = outliers;
+  out["units"] = unit_name;
+  json joints = json::array();
+  for (const Eigen::VectorXd& q : simulation.joints) {
+    json row = json::array();
+    for (int k = 0; k < q.size(); ++k) row.push_back(q(k) * kDegPerRad);
+    joints.push_back(row);
+  }
+  out["simulation"] = {{"robot", options.robot.name},
+                       {"case", static_cast<int>(options.noise_case)},
+                       {"seed", options.seed},
+                       {"distribution", NoiseDistributionToString(options.distribution)},
+                       {"joints_deg", joints}};
+  return out.dump(2) + "\n";
+}
+
+}  // namespace axzb

@@ -1,0 +1,101 @@
+#include "axzb/calibration/calibrate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
+#include "axzb/model/metrics.h"
+
+namespace axzb {
+
+bool CalibrateOptions::IsValid(std::string* error) const {
+  if (repeat < 1) {
+    *error = "repeat must be at least 1";
+    return false;
+  }
+  return solver.IsValid(error) && robust_options.IsValid(error) && diagnostics.IsValid(error);
+}
+
+namespace {
+
+void Snap(Rigid3* pose) {
+  if (OrthonormalityError(pose->rotation) > 1e-12) {
+    pose->rotation = ProjectToSO3(pose->rotation);
+  }
+}
+
+bool IsProperRigid(const Rigid3& t) {
+  return t.rotation.allFinite() && t.translation.allFinite() &&
+         OrthonormalityError(t.rotation) <= 1e-9 &&
+         std::abs(t.rotation.determinant() - 1.0) <= 1e-9;
+}
+
+}  // namespace
+
+CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& options) {
+  CalibrationReport report;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    report.result = Failure(Status::kInvalidOptions, error);
+    return report;
+  }
+  const MethodInfo& info = GetMethodInfo(options.method);
+  Check check = CheckPairs(problem.pairs,
+                          options.robust ? std::max(info.min_pairs, kRobustMinPairs) : info.min_pairs);
+  if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
+  if (!check.ok()) {
+    report.result = Failure(check.status, check.message);
+    return report;
+  }
+
+  Problem prepared = problem;
+  for (PosePair& pair : prepared.pairs) {
+    if (options.invert_A) pair.A = pair.A.Inverse();
+    if (options.invert_B) pair.B = pair.B.Inverse();
+    Snap(&pair.A);
+    Snap(&pair.B);
+  }
+
+  std::vector<double> seconds;
+  for (int k = 0; k < options.repeat; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    report.result = options.robust
+                        ? SolveRobust(options.method, prepared, options.solver, options.robust_options)
+                        : Solve(options.method, prepared, options.solver);
+    const auto stop = std::chrono::steady_clock::now();
+    seconds.push_back(std::chrono::duration<double>(stop - start).count());
+    if (!report.result.ok()) break;
+  }
+  std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
+  report.solve_seconds = seconds[seconds.size() / 2];
+
+  CalibrationResult& result = report.result;
+  if (!result.ok()) return report;
+  if (!IsProperRigid(result.X) || !IsProperRigid(result.Z)) {
+    result = Failure(Status::kNoConvergence,
+                     std::string(info.name) +
+                         " returned a non-finite or improper X or Z; no solution");
+    return report;
+  }
+  result.residuals = PairResiduals(prepared.pairs, result.X, result.Z);
+
+  DiagnosticsOptions diagnostics = options.diagnostics;
+  diagnostics.use = result.inliers.value_or(std::vector<bool>());
+  diagnostics.inverted_A = options.invert_A;
+  diagnostics.inverted_B = options.invert_B;
+  const StatusOr<Diagnostics> diagnosed = ComputeDiagnostics(prepared, result.X, result.Z, diagnostics);
+  if (!diagnosed.ok()) {
+    result = Failure(diagnosed.check.status, "diagnostics: " + diagnosed.check.message);
+    return report;
+  }
+  report.diagnostics = diagnosed.value;
+  result.warnings.insert(result.warnings.end(), report.diagnostics.warnings.begin(),
+                         report.diagnostics.warnings.end());
+  return report;
+}
+
+}  // namespace axzb

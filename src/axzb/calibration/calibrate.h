@@ -1,0 +1,69 @@
+// The full calibration path that the CLI and the bindings call:
+// validate -> adapt conventions -> solve -> check -> diagnose -> report.
+//
+//  1. Options and data are validated (validate.h): every pair finite, its
+//     rotation blocks rotations within kRotationTolerance, at least the
+//     method's minimum number of pairs, the noise model (if any) sane.
+//  2. Inputs in another convention are inverted (invert_A, invert_B; see
+//     problem.h for which conventions need which).
+//  3. Rotation blocks that pass validation but are not orthonormal to 1e-12
+//     (rounded input) are snapped to the nearest rotation (ProjectToSO3), so
+//     every solver sees proper rotations.
+//  4. The method runs (method.h), `repeat` times when timing is asked for.
+//  5. The result is checked: X and Z finite, rotations orthonormal with
+//     det +1 to 1e-9. A solver that returns anything else is reported as an
+//     error, never passed on as a solution.
+//  6. The residual of every pair is attached (metrics.h).
+//  7. Diagnostics (diagnostics.h) are computed for every result, on the
+//     pairs it was computed from (the inliers of a robust solve), and their
+//     warnings appended to result.warnings.
+// With `robust`, step 4 is SolveRobust (robust.h): RANSAC over minimal sets,
+// then the method on the inliers; result.inliers flags them. It needs at
+// least kRobustMinPairs pairs.
+#ifndef AXZB_CALIBRATION_CALIBRATE_H_
+#define AXZB_CALIBRATION_CALIBRATE_H_
+
+#include <string>
+
+#include "axzb/calibration/diagnostics.h"
+#include "axzb/calibration/method.h"
+#include "axzb/calibration/robust.h"
+#include "axzb/core/problem.h"
+#include "axzb/solvers/result.h"
+
+namespace axzb {
+
+struct CalibrateOptions {
+  Method method = Method::kMl;
+  SolverOptions solver;
+  // The given A_i are camera_from_world (OpenCV's world2cam, PnP output)
+  // rather than world_from_camera: invert them first.
+  bool invert_A = false;
+  // The given B_i are flange_from_base rather than base_from_flange.
+  bool invert_B = false;
+  // Run the solver this many times on the same data and report the median
+  // wall time of one solve in `solve_seconds` (validation and reporting are
+  // not timed).
+  int repeat = 1;
+  // Tolerate outlier pairs (robust.h); the options of that layer.
+  bool robust = false;
+  RobustOptions robust_options;
+  // Thresholds of the warnings (diagnostics.h). Its `use` and `inverted_*`
+  // are set by Calibrate().
+  DiagnosticsOptions diagnostics;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct CalibrationReport {
+  CalibrationResult result;
+  double solve_seconds = 0.0;  // median over `repeat` solves
+  Diagnostics diagnostics;     // when result.ok()
+};
+
+CalibrationReport Calibrate(const Problem& problem,
+                            const CalibrateOptions& options = {});
+
+}  // namespace axzb
+
+#endif  // AXZB_CALIBRATION_CALIBRATE_H_

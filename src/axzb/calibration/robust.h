@@ -1,0 +1,138 @@
+// Outlier-robust calibration: RANSAC over minimal sets of pairs, then the
+// chosen method on the pairs judged inliers (CONTRACT.md, `--robust`).
+//
+// An outlier is a pair that does not satisfy A_i X = Z B_i within the
+// noise: a mis-detected target, a pose recorded at the wrong moment, a frame
+// passed inverted for that station only. One such pair moves every
+// least-squares method (the closed forms and `ml` alike) by far more than the
+// noise. This layer sits over the solvers (STYLE.md item 5) and uses only the
+// dispatcher (method.h), `kronecker` and RefineMl (ml.h).
+//
+// Inlier test. The residual of pair i is e_i = A_i (-) Z B_i X^-1 with its
+// first-order covariance S_i (uncertainty.h); under the model
+// d_i^2 = e_i^T S_i^-1 e_i is chi-square with 6 degrees of freedom, and the
+// pair is an inlier when d_i^2 <= q, q the chi-square-6 quantile of
+// `inlier_probability` (0.999: q = 22.46; a clean pair is rejected with
+// probability ~1e-3 when the model is right).
+//  - With a noise model (problem.noise, not all zero) S_i comes from it.
+//  - Without one (or with an all-zero model, which gives no scale) the noise
+//    is taken as isotropic on A, as `ml` does, with deviations estimated from
+//    the residuals: while searching, robustly, from the median squared
+//    rotation and translation residuals over all pairs (MedianNoiseEstimate;
+//    breakdown point 50%); for the final classification, from the RMS of the
+//    inliers' residuals corrected for the 12 fitted parameters.
+//
+// Algorithm.
+//  1. Hypotheses: `kronecker` (the closed form, microseconds) on 3 pairs
+//     drawn without repetition from a seeded Rng (random.h); samples whose
+//     motion is degenerate are skipped (they still count as samples).
+//  2. Score: with a noise model, MSAC, sum_i min(d_i^2, q); without one, the
+//     least-median-of-squares criterion extended to two units: the product
+//     of the median rotation residual and the median translation residual
+//     (the volume of the robust residual ellipsoid; unchanged in ranking by
+//     the length unit).
+//  3. Local optimization (LO-RANSAC): a new best hypothesis is refined by
+//     `kronecker` on its inliers, up to `local_steps` times while the score
+//     improves (a 3-pair fit is far noisier than the inliers' fit).
+//  4. Adaptive stop: after N samples with N >= min_samples and
+//     (1 - P)^N <= 1 - confidence, P = C(k,3) / C(n,3) the probability that a
+//     sample is all inliers for the k inliers of the best hypothesis;
+//     never more than max_samples.
+//  5. Fit: `kronecker` on the inliers, then RefineMl (ml.h) from it with
+//     the robust `loss` on the whitened residuals (a Huber loss down-weights
+//     the few borderline pairs that pass the test).
+//  6. Classification of every pair with that fit (noise model given, or
+//     re-estimated from the inliers); when it differs from the set that was
+//     fitted, steps 5-6 run again, at most `refit_rounds` times. The
+//     classification is thus the same whatever the method: it judges the
+//     data with the most accurate estimate, not the method's accuracy.
+//  7. The method on the final inliers (for `ml`, the fit of step 5 on them):
+//     the result is computed from exactly the pairs flagged as inliers.
+//
+// Determinism: the same data and options give the same samples, inliers
+// and result, bit for bit (one thread, fixed seed, no wall-clock input).
+//
+// What it cannot do: it needs a consensus of at least 3 pairs that agree
+// within the noise (fails with kDegenerate otherwise: "no consensus"); it
+// cannot tell a wrong convention applied to every pair (that is no outlier:
+// see the convention rule of diagnostics.h), nor a systematic error shared
+// by all pairs (a time offset, a bad intrinsic calibration). Without a noise
+// model more than half the pairs being outliers breaks the median estimate.
+#ifndef AXZB_CALIBRATION_ROBUST_H_
+#define AXZB_CALIBRATION_ROBUST_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "axzb/calibration/method.h"
+#include "axzb/core/problem.h"
+#include "axzb/solvers/result.h"
+
+namespace axzb {
+
+// The robust path needs the 3 pairs of a minimal set and at least one more
+// to check them against.
+constexpr int kRobustMinPairs = 4;
+
+struct RobustOptions {
+  // Seed of the sampling; the same seed gives the same result.
+  uint64_t seed = 1;
+  // P(a clean pair passes the inlier test) under the noise model; sets the
+  // chi-square-6 threshold q (header).
+  double inlier_probability = 0.999;
+  // Stop sampling once an all-inlier sample was drawn with this probability
+  // (step 4).
+  double confidence = 0.9999;
+  int min_samples = 50;
+  int max_samples = 1000;
+  // Refinements of a new best hypothesis on its inliers (step 3).
+  int local_steps = 3;
+  // Fit-and-classify rounds at most (step 6).
+  int refit_rounds = 3;
+  // The loss of the final `ml` fit and its scale a, in whitened units
+  // (ml.h): 4.1 = sqrt of the chi-square-6 quantile 0.99, so that only the
+  // 1% most extreme clean pairs are down-weighted.
+  MlLoss loss = MlLoss::kHuber;
+  double loss_scale = 4.1;
+
+  bool IsValid(std::string* error) const;
+};
+
+// info keys, beside those of the method: "robust_inliers",
+// "robust_outliers", "robust_samples", "robust_rounds",
+// "robust_threshold" (q), "robust_noise_estimated" (0/1) and, when 1,
+// "robust_rotation_sigma_deg", "robust_translation_sigma" (the final
+// estimated deviations). `inliers` holds one flag per pair, input order.
+// A warning lists the pairs left out.
+CalibrationResult SolveRobust(Method method, const Problem& problem,
+                              const SolverOptions& solver = {},
+                              const RobustOptions& options = {});
+
+// Building blocks, shared with diagnostics.h.
+
+// The chi-square quantile with 6 degrees of freedom: P(chi2_6 <= q) = p,
+// 0 < p < 1 (closed-form CDF, inverted by bisection to rounding).
+double ChiSquare6Quantile(double p);
+
+// True when every deviation of the model is zero (exact data): such a model
+// gives no scale for residuals.
+bool IsExactNoise(const NoiseModel& noise);
+
+// d_i^2 = e_i^T S_i^-1 e_i of every pair at (X, Z) under `noise`
+// (uncertainty.h: PairError, ResidualCovariance; zero levels floored).
+std::vector<double> SquaredWhitenedResiduals(const std::vector<PosePair>& pairs,
+                                             const Rigid3& X, const Rigid3& Z,
+                                             const NoiseModel& noise);
+
+// Isotropic noise on A from the residuals at (X, Z) of the pairs with
+// use[i] (all when `use` is empty), robustly: sigma^2 = median |e|^2 /
+// 2.366 (the median of chi-square-3) for the rotation and the translation
+// parts apart. Floored at 1e-12 rad and 1e-12 CharacteristicLength, so that
+// exact data (residuals at rounding) are not split by rounding.
+NoiseModel MedianNoiseEstimate(const std::vector<PosePair>& pairs, const Rigid3& X,
+                               const Rigid3& Z, const std::vector<bool>& use = {});
+
+}  // namespace axzb
+
+#endif  // AXZB_CALIBRATION_ROBUST_H_

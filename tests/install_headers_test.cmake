@@ -1,0 +1,48 @@
+# CTest script: installs the build tree into a fresh prefix, then checks that
+# the prefix holds only public headers (no internal/ or numerics/ folder) and
+# that every installed header compiles on its own with only the prefix and
+# Eigen on the include path.
+#   cmake -DBUILD_DIR=... -DPREFIX=... -DCXX=... -DEIGEN_INCLUDE=... -P install_headers_test.cmake
+file(REMOVE_RECURSE ${PREFIX})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX}
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed: ${err}")
+endif()
+file(GLOB_RECURSE headers RELATIVE ${PREFIX}/include ${PREFIX}/include/*.h)
+list(LENGTH headers count)
+if(count EQUAL 0)
+  message(FATAL_ERROR "no header installed under ${PREFIX}/include")
+endif()
+set(failed "")
+foreach(header ${headers})
+  if(header MATCHES "(^|/)internal/" OR header MATCHES "^axzb/numerics/")
+    message(SEND_ERROR "an internal header was installed: ${header}")
+  endif()
+endforeach()
+# Two compilers at a time (the commands of one execute_process run
+# concurrently), each header in its own translation unit.
+set(flags -std=c++17 -fsyntax-only -x c++ -I${PREFIX}/include -I${EIGEN_INCLUDE})
+while(headers)
+  list(POP_FRONT headers first)
+  set(batch ${first})
+  set(commands COMMAND ${CXX} ${flags} ${PREFIX}/include/${first})
+  if(headers)
+    list(POP_FRONT headers second)
+    list(APPEND batch ${second})
+    list(APPEND commands COMMAND ${CXX} ${flags} ${PREFIX}/include/${second})
+  endif()
+  execute_process(${commands} RESULTS_VARIABLE codes ERROR_VARIABLE err)
+  foreach(header code IN ZIP_LISTS batch codes)
+    if(NOT code EQUAL 0)
+      string(APPEND failed "${header}\n")
+    endif()
+  endforeach()
+  if(err)
+    string(APPEND failed "${err}\n")
+  endif()
+endwhile()
+if(failed)
+  message(FATAL_ERROR "installed headers that do not compile on their own:\n${failed}")
+endif()
+message(STATUS "${count} installed headers, each compiles on its own")
