@@ -26,6 +26,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
+# The image pipeline (src/axzb/images): OpenCV with contrib's aruco (ChArUco).
+set(AXZB_OPENCV_LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+find_package(yaml-cpp REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(AXZB_SANITIZE)
@@ -47,7 +51,6 @@ add_subdirectory(src/axzb)
 add_subdirectory(tools)
 
 if(AXZB_WITH_OPENCV AND (AXZB_BUILD_TESTS OR AXZB_BUILD_BENCHMARKS))
-  find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   add_subdirectory(reference)
 endif()
 

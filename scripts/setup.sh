@@ -4,9 +4,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake libeigen3-dev libceres-dev libopencv-dev
+packages=(build-essential cmake libeigen3-dev libceres-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev
           nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
           libbenchmark-dev python3-matplotlib
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv python3-venv
           clang libclang-rt-14-dev)  # clang: the fuzzing build
 missing=()
 for p in "${packages[@]}"; do

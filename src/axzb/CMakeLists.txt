@@ -2,7 +2,10 @@
 #   axzb             core, numerics, model, solvers, calibration: the
 #                    calibration library (no file I/O, no processes)
 #   axzb_simulation  robot kinematics, the paper's simulator, outliers
-#   axzb_app         the JSON formats, files, the paper's experiment (study)
+#   axzb_images      images in: targets, detection, camera model, refinement
+#                    on the images, the image pipeline (OpenCV)
+#   axzb_app         the JSON and YAML formats, files, the paper's experiment
+#                    (study)
 # Every .cc of a layer's folder is picked up by a glob; *_test.cc files go
 # into the test binary instead (tests/CMakeLists.txt).
 function(axzb_layer_sources out)
@@ -30,14 +33,21 @@ add_library(axzb::simulation ALIAS axzb_simulation)
 set_target_properties(axzb_simulation PROPERTIES EXPORT_NAME simulation)
 target_link_libraries(axzb_simulation PUBLIC axzb)
 
+axzb_layer_sources(AXZB_IMAGES_SOURCES images)
+add_library(axzb_images ${AXZB_IMAGES_SOURCES})
+add_library(axzb::images ALIAS axzb_images)
+set_target_properties(axzb_images PROPERTIES EXPORT_NAME images)
+target_include_directories(axzb_images PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(axzb_images PUBLIC axzb ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
+
 axzb_layer_sources(AXZB_APP_SOURCES app)
 add_library(axzb_app ${AXZB_APP_SOURCES})
 add_library(axzb::app ALIAS axzb_app)
 set_target_properties(axzb_app PROPERTIES EXPORT_NAME app)
-target_link_libraries(axzb_app PUBLIC axzb axzb_simulation
-  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Threads::Threads)
+target_link_libraries(axzb_app PUBLIC axzb axzb_simulation axzb_images
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> yaml-cpp Threads::Threads)
 
-install(TARGETS axzb axzb_simulation axzb_app EXPORT axzbTargets
+install(TARGETS axzb axzb_simulation axzb_images axzb_app EXPORT axzbTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
