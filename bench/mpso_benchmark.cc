@@ -15,7 +15,17 @@
 // algorithm reaches by itself). Then the time at n = 20 for 1 thread and for
 // all cores.
 //
-//   build/bench/axzb_mpso_benchmark [--trials T] [--history FILE]
+//   build/bench/axzb_mpso_benchmark [--trials T] [--history FILE] [--no-model]
+//
+// --no-model runs instead the comparison without a noise model (mpso then
+// estimates its weights from the residuals, mpso.h): mpso against
+// dornaika-lm on data the simulator does not produce by default: the PUMA
+// 560 and the UR5, stations from joint-space samples and random flange
+// poses (uniform rotations, translations in a 1 m box), in mm and in m,
+// n = 10 and 20, Gaussian noise on A and B (the paper's deviations), the
+// `noise` block removed; per cell the median translation error of X and of
+// Z of each method, their ratios, and the gross failures (rotation error
+// above 5 degrees or translation error above 10% of the data's scale).
 //
 // --history FILE writes the best fitness per iteration (n = 20, cases 1 and
 // 4, solver seeds 1-5; the defaults, and the paper's algorithm alone: one
@@ -31,8 +41,10 @@
 #include <string>
 #include <vector>
 
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/model/metrics.h"
+#include "axzb/numerics/statistics.h"
+#include "axzb/simulation/kinematics.h"
 #include "axzb/simulation/simulator.h"
 #include "axzb/solvers/mpso.h"
 
@@ -120,10 +132,10 @@ void WriteHistory(const std::string& path) {
       for (uint64_t seed = 1; seed <= 5; ++seed) {
         MpsoOptions o = base;
         o.seed = seed;
-        const axzb::MpsoSolution s = axzb::SolveMpsoWithHistory(sim.problem, o);
-        for (size_t k = 0; k < s.history.size(); ++k) {
+        const axzb::Solution<axzb::MpsoSummary> s = axzb::SolveMpso(sim.problem, o);
+        for (size_t k = 0; k < s.summary.history.size(); ++k) {
           out << name << ',' << case_number << ",20," << seed << ',' << k + 1 << ','
-              << s.history[k] << ',' << s.result.info.at("final_fitness") << '\n';
+              << s.summary.history[k] << ',' << s.summary.final_fitness << '\n';
         }
       }
     }
@@ -131,23 +143,134 @@ void WriteHistory(const std::string& path) {
   std::printf("wrote %s\n", path.c_str());
 }
 
+// The --no-model comparison (header).
+void NoModelTable(int trials) {
+  // Station sets: joint-space samples of two robots, and random flange poses.
+  struct Stations {
+    const char* name;
+    axzb::Robot robot;
+    bool random_poses;
+  };
+  const Stations sets[] = {{"puma560", axzb::Puma560(), false},
+                           {"ur5", axzb::Ur5(), false},
+                           {"random", axzb::Puma560(), true}};
+  const axzb::Method peer = axzb::Method::kDornaikaLm;
+  std::printf("Without a noise model: median translation error of X / of Z (data unit), "
+              "%d trials per row\n", trials);
+  std::printf("%-8s %-4s %3s %21s %21s %8s %8s %10s %10s\n", "stations", "unit", "n", "mpso",
+              "dornaika-lm", "ratio X", "ratio Z", "unweighted", "gross");
+  std::vector<double> ratios, unweighted_ratios;
+  int gross_mpso = 0, gross_peer = 0, gross_unweighted = 0;
+  int runs = 0;
+  for (const Stations& set : sets) {
+    {
+      for (double unit : {1.0, 1e-3}) {
+        for (int n : {10, 20}) {
+          std::vector<double> mx, mz, px, pz, ux, uz;
+          int g_mpso = 0, g_peer = 0, g_unweighted = 0;
+          for (int t = 0; t < trials; ++t) {
+            axzb::SimulationOptions o;
+            o.robot = set.robot;
+            o.num_stations = n;
+            o.noise_case = axzb::NoiseCase::kOnBoth;
+            o.distribution = axzb::NoiseDistribution::kGaussian;
+            o.seed = 1000 + t;
+            Simulation sim =
+                set.random_poses
+                    ? axzb::SimulateStations(
+                          axzb::RandomFlangePoses(n, 7000 + t, Eigen::Vector3d(-500, -500, 0),
+                                                  Eigen::Vector3d(500, 500, 1000)),
+                          o)
+                    : axzb::Simulate(o);
+            sim.problem.pairs = axzb::ScaleTranslations(sim.problem.pairs, unit);
+            sim.problem.noise.reset();
+            sim.X_true.translation *= unit;
+            sim.Z_true.translation *= unit;
+            const double scale = axzb::CharacteristicLength(sim.problem.pairs);
+            ++runs;
+            axzb::MpsoOptions mo;
+            mo.seed = t + 1;
+            const CalibrationResult m = axzb::SolveMpso(sim.problem, mo);
+            const CalibrationResult p = axzb::Solve(peer, sim.problem);
+            mo.estimate_weights = false;  // the data's scale throughout, as before
+            const CalibrationResult u = axzb::SolveMpso(sim.problem, mo);
+            if (!m.ok() || !p.ok() || !u.ok()) {
+              g_mpso += !m.ok();
+              g_peer += !p.ok();
+              g_unweighted += !u.ok();
+              continue;
+            }
+            const axzb::TruthError eu = axzb::CompareToTruth(u.X, u.Z, sim.X_true, sim.Z_true);
+            const axzb::TruthError em = axzb::CompareToTruth(m.X, m.Z, sim.X_true, sim.Z_true);
+            const axzb::TruthError ep = axzb::CompareToTruth(p.X, p.Z, sim.X_true, sim.Z_true);
+            const auto gross = [scale](const axzb::TruthError& e) {
+              return std::max(e.rot_err_x_deg, e.rot_err_z_deg) > 5.0 ||
+                     std::max(e.trans_err_x, e.trans_err_z) > 0.1 * scale;
+            };
+            g_mpso += gross(em);
+            g_peer += gross(ep);
+            g_unweighted += gross(eu);
+            ux.push_back(eu.trans_err_x);
+            uz.push_back(eu.trans_err_z);
+            mx.push_back(em.trans_err_x);
+            mz.push_back(em.trans_err_z);
+            px.push_back(ep.trans_err_x);
+            pz.push_back(ep.trans_err_z);
+          }
+          const double rx = Median(mx) / Median(px), rz = Median(mz) / Median(pz);
+          ratios.push_back(rx);
+          ratios.push_back(rz);
+          const double urx = Median(ux) / Median(px), urz = Median(uz) / Median(pz);
+          unweighted_ratios.push_back(urx);
+          unweighted_ratios.push_back(urz);
+          gross_mpso += g_mpso;
+          gross_peer += g_peer;
+          gross_unweighted += g_unweighted;
+          std::printf("%-8s %-4s %3d %10.4g / %8.4g %10.4g / %8.4g %8.3f %8.3f %4.2f %4.2f %3d/%d/%d\n",
+                      set.name, unit == 1.0 ? "mm" : "m", n,
+                      Median(mx), Median(mz), Median(px), Median(pz), rx, rz, urx, urz, g_mpso,
+                      g_peer, g_unweighted);
+        }
+      }
+    }
+  }
+  std::printf("mpso / dornaika-lm translation error (medians): median %.3f, range %.3f to %.3f "
+              "over %zu (cell, X or Z)\n",
+              Median(ratios), *std::min_element(ratios.begin(), ratios.end()),
+              *std::max_element(ratios.begin(), ratios.end()), ratios.size());
+  std::printf("the same with the data's scale throughout (estimate_weights = false): median %.3f, "
+              "range %.3f to %.3f\n",
+              Median(unweighted_ratios),
+              *std::min_element(unweighted_ratios.begin(), unweighted_ratios.end()),
+              *std::max_element(unweighted_ratios.begin(), unweighted_ratios.end()));
+  std::printf("gross failures (mpso / dornaika-lm / unweighted mpso): %d / %d / %d of %d runs each\n",
+              gross_mpso, gross_peer, gross_unweighted, runs);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int trials = 100;
   std::string history;
+  bool no_model = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--trials" && i + 1 < argc) {
       trials = std::atoi(argv[++i]);
     } else if (arg == "--history" && i + 1 < argc) {
       history = argv[++i];
+    } else if (arg == "--no-model") {
+      no_model = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--trials T] [--history FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--trials T] [--history FILE] [--no-model]\n", argv[0]);
       return 1;
     }
   }
   if (!history.empty()) WriteHistory(history);
+  if (no_model) {
+    NoModelTable(trials);
+    return 0;
+  }
   if (trials <= 0) return 0;
 
   const axzb::Method peer = axzb::StringToMethod("dornaika-lm").value_or(axzb::Method::kKronecker);

@@ -28,10 +28,11 @@
 
 #include <Eigen/Cholesky>
 
-#include "axzb/calibration/method.h"
 #include "axzb/calibration/robust.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/model/metrics.h"
 #include "axzb/model/uncertainty.h"
+#include "axzb/numerics/statistics.h"
 #include "axzb/simulation/outliers.h"
 #include "axzb/simulation/simulator.h"
 

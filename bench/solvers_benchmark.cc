@@ -12,7 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/simulation/simulator.h"
 #ifdef AXZB_WITH_OPENCV
 #include "reference/opencv_reference.h"

@@ -13,7 +13,7 @@
 
 #include "axzb/app/json_io.h"
 #include "axzb/calibration/calibrate.h"
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "fuzz_util.h"
 
 namespace {

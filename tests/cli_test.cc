@@ -122,9 +122,11 @@ TEST(Cli, RepeatReportsSolveSeconds) {
   const std::string input = WriteFile("rep.json", Axzb("simulate --stations 10", "rep_sim").out);
   const CliRun cal = Axzb("calibrate " + input + " --repeat 7", "rep");
   ASSERT_EQ(cal.status, 0) << cal.err;
-  const double t = json::parse(cal.out)["solve_seconds"].get<double>();
-  EXPECT_GT(t, 0.0);
-  EXPECT_LT(t, 1.0);
+  const json repeated = json::parse(cal.out);
+  EXPECT_GT(repeated["solve_seconds"].get<double>(), 0.0);  // measured
+  const json once = json::parse(Axzb("calibrate " + input, "rep_once").out);
+  EXPECT_EQ(repeated["X"], once["X"]);  // the repeats change nothing else
+  EXPECT_EQ(repeated["Z"], once["Z"]);
 }
 
 struct BadCase {

@@ -1,8 +1,10 @@
 // `shah` and `li` reproduce OpenCV 4.6's calibrateRobotWorldHandEye
 // (CALIB_ROBOT_WORLD_HAND_EYE_SHAH and _LI) on noisy data, through the
 // equation mapping of reference/opencv_reference.h (our A_i, B_i handed to
-// OpenCV unchanged; its base2world, gripper2cam are our X, Z): rotations to
-// 1e-9 rad, translations to 1e-9 of the data's scale, in mm and in m.
+// OpenCV unchanged; its base2world, gripper2cam are our X, Z), in mm and in
+// m, to twice the largest differences the README states: shah 8e-15 rad and
+// 2e-14 of the data's scale (rounding), li 3.1e-11 rad and 1e-11 (OpenCV's
+// normal-equation-free SVD solve against our refined normal equations).
 #ifdef AXZB_WITH_OPENCV
 
 #include <algorithm>
@@ -11,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/core/so3.h"
 #include "reference/opencv_reference.h"
 #include "test_util.h"
@@ -25,6 +27,8 @@ using testing::TranslationError;
 struct Peer {
   Method method;
   reference::OpenCvMethod opencv;
+  double rotation_rad;  // the largest difference allowed
+  double translation;   // relative to the data's scale
 };
 
 class OpenCvAgreement : public ::testing::TestWithParam<Peer> {};
@@ -51,8 +55,8 @@ TEST_P(OpenCvAgreement, SameResultOnNoisyData) {
           const double translation = std::max(TranslationError(ours.X, theirs.X),
                                               TranslationError(ours.Z, theirs.Z)) /
                                      scale;
-          EXPECT_LT(rotation, 1e-9);
-          EXPECT_LT(translation, 1e-9);
+          EXPECT_LT(rotation, peer.rotation_rad);
+          EXPECT_LT(translation, peer.translation);
           max_rotation_rad = std::max(max_rotation_rad, rotation);
           max_translation = std::max(max_translation, translation);
         }
@@ -66,8 +70,8 @@ TEST_P(OpenCvAgreement, SameResultOnNoisyData) {
 
 INSTANTIATE_TEST_SUITE_P(
     ShahAndLi, OpenCvAgreement,
-    ::testing::Values(Peer{Method::kShah, reference::OpenCvMethod::kShah},
-                      Peer{Method::kLi, reference::OpenCvMethod::kLi}),
+    ::testing::Values(Peer{Method::kShah, reference::OpenCvMethod::kShah, 1.6e-14, 4e-14},
+                      Peer{Method::kLi, reference::OpenCvMethod::kLi, 6.2e-11, 2e-11}),
     [](const ::testing::TestParamInfo<Peer>& info) {
       return std::string(MethodToString(info.param.method));
     });

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/model/metrics.h"
 #include "test_util.h"
 
@@ -184,6 +184,98 @@ TEST_P(SolverProperties, RejectsReflectionNamingThePair) {
   EXPECT_NE(r.message.find("pairs[4].B"), std::string::npos) << r.message;
 }
 
+// The problem's own symmetries (A_i X = Z B_i holds with X, Z replaced):
+//   left:  A_i -> T A_i                   gives Z -> T Z, X unchanged;
+//   right: B_i -> B_i S                   gives X -> X S, Z unchanged;
+//   swap:  A_i -> inv(B_i), B_i -> inv(A_i) gives X -> inv(Z), Z -> inv(X).
+// Which estimators honour them on noisy data (noise on A; with the noise
+// model and without) follows from their objectives; the published ones
+// that do not are named here and in the README ("Methods").
+struct Symmetries {
+  // Rotation and translation equivariance under each symmetry.
+  bool left_rotation, left_translation, right_rotation, right_translation, swap_rotation,
+      swap_translation;
+  // Agreement counted as honouring: rounding for closed forms, the
+  // convergence tolerance for iterative methods.
+  double tolerance_deg, relative_tolerance;
+};
+
+Symmetries ExpectedSymmetries(Method method) {
+  switch (method) {
+    // Total least squares mixes t_Z with the homogeneous coordinate of (11),
+    // so a change of frame changes its answer (slightly).
+    case Method::kKronecker:
+    case Method::kKroneckerPaper: return {false, false, false, false, false, false, 1e-9, 1e-9};
+    // Divides by the scalar part of R_A's quaternion: frame-dependent.
+    case Method::kZhuang: return {false, false, false, false, false, false, 1e-9, 1e-9};
+    // Rotations from sum ||a x - z b||^2, invariant under all three;
+    // translations by least squares over (4), invariant on the left only.
+    case Method::kDornaika:
+    case Method::kShah: return {true, true, true, false, true, false, 1e-9, 1e-9};
+    // Frobenius and Euclidean residuals of (3), (4): left-invariant.
+    case Method::kDornaikaLm: return {true, true, false, false, false, false, 1e-5, 1e-6};
+    case Method::kLi: return {true, true, false, false, false, false, 1e-9, 1e-9};
+    case Method::kMpso: return {true, true, false, false, false, false, 1e-5, 1e-6};
+    // The likelihood of noise on A is invariant under left and right
+    // changes of frame; not under the swap, which moves the noise to B in
+    // another perturbation convention.
+    case Method::kMl: return {true, true, true, true, false, false, 1e-9, 1e-9};
+  }
+  return {};
+}
+
+TEST_P(SolverProperties, HonoursTheProblemsSymmetriesAsDocumented) {
+  const Simulation sim = PaperData(15, NoiseCase::kOnA, 21, NoiseDistribution::kGaussian);
+  const Symmetries expected = ExpectedSymmetries(method());
+  const Rigid3 T(ExpSO3(Eigen::Vector3d(0.4, -0.9, 0.3)), Eigen::Vector3d(250.0, -400.0, 120.0));
+  const Rigid3 S(ExpSO3(Eigen::Vector3d(-0.7, 0.2, 1.1)), Eigen::Vector3d(-30.0, 80.0, 45.0));
+  const double length = CharacteristicLength(sim.problem.pairs);
+  for (bool with_model : {true, false}) {
+    SCOPED_TRACE(with_model ? "with the noise model" : "without a noise model");
+    Problem base = sim.problem;
+    if (!with_model) base.noise.reset();
+    Problem left = base, right = base, swap = base;
+    for (size_t i = 0; i < base.pairs.size(); ++i) {
+      left.pairs[i].A = T * base.pairs[i].A;
+      right.pairs[i].B = base.pairs[i].B * S;
+      swap.pairs[i].A = base.pairs[i].B.Inverse();
+      swap.pairs[i].B = base.pairs[i].A.Inverse();
+    }
+    if (swap.noise) std::swap(swap.noise->A, swap.noise->B);
+    const CalibrationResult r = Solve(method(), base);
+    const CalibrationResult rl = Solve(method(), left);
+    const CalibrationResult rr = Solve(method(), right);
+    const CalibrationResult rs = Solve(method(), swap);
+    ASSERT_TRUE(r.ok() && rl.ok() && rr.ok() && rs.ok());
+    const struct {
+      const char* name;
+      bool rotation, translation;
+      Rigid3 X, X_expected, Z, Z_expected;
+    } cases[] = {
+        {"left", expected.left_rotation, expected.left_translation, rl.X, r.X, rl.Z, T * r.Z},
+        {"right", expected.right_rotation, expected.right_translation, rr.X, r.X * S, rr.Z, r.Z},
+        {"swap", expected.swap_rotation, expected.swap_translation, rs.X, r.Z.Inverse(), rs.Z,
+         r.X.Inverse()},
+    };
+    for (const auto& c : cases) {
+      SCOPED_TRACE(c.name);
+      const double rotation = std::max(RotationErrorDeg(c.X, c.X_expected), RotationErrorDeg(c.Z, c.Z_expected));
+      const double translation =
+          std::max(TranslationError(c.X, c.X_expected), TranslationError(c.Z, c.Z_expected)) / length;
+      if (c.rotation) {
+        EXPECT_LT(rotation, expected.tolerance_deg);
+      } else {
+        EXPECT_GT(rotation, expected.tolerance_deg);  // the table above is the truth
+      }
+      if (c.translation) {
+        EXPECT_LT(translation, expected.relative_tolerance);
+      } else {
+        EXPECT_GT(translation, expected.relative_tolerance);
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMethods, SolverProperties, ::testing::ValuesIn(AllMethods()),
                          [](const ::testing::TestParamInfo<MethodInfo>& info) {
                            std::string name = info.param.name;
@@ -193,3 +285,4 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, SolverProperties, ::testing::ValuesIn(AllMe
 
 }  // namespace
 }  // namespace axzb
+

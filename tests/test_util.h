@@ -92,6 +92,33 @@ double MeanPaperErrorOverBound(Solve solve, int n, int trials) {
   return error / bound;
 }
 
+// RMS error over RMS Cramer-Rao bound of `solve` (Problem -> a result
+// with X, Z) for each block (rotation of X, translation of X, rotation of
+// Z, translation of Z), on the paper's simulation with Gaussian noise of
+// case `noise_case`, n stations, seeds 1..trials: sqrt(sum |e_b|^2 /
+// sum tr C_b). An efficient estimator has ratios 1 within the sampling
+// error, about 0.4 / sqrt(trials). Fails the calling test (and returns
+// infinities) if a solve or a bound fails.
+template <typename Solve>
+Eigen::Vector4d RmsErrorOverBound(Solve solve, NoiseCase noise_case, int n, int trials) {
+  Eigen::Vector4d err = Eigen::Vector4d::Zero(), bound = Eigen::Vector4d::Zero();
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(trials); ++seed) {
+    const Simulation sim = PaperData(n, noise_case, seed, NoiseDistribution::kGaussian);
+    const Simulation exact = PaperData(n, NoiseCase::kNone, seed);
+    const StatusOr<Uncertainty> crb =
+        CramerRaoBound(exact.problem.pairs, sim.X_true, sim.Z_true, *sim.problem.noise);
+    const auto r = solve(sim.problem);
+    EXPECT_TRUE(crb.ok() && r.ok()) << crb.check.message << r.message;
+    if (!crb.ok() || !r.ok()) return Eigen::Vector4d::Constant(std::numeric_limits<double>::infinity());
+    const Eigen::Matrix<double, 12, 1> e = ErrorVector(r.X, r.Z, sim.X_true, sim.Z_true);
+    for (int b = 0; b < 4; ++b) {
+      err(b) += e.segment<3>(3 * b).squaredNorm();
+      bound(b) += crb.value.covariance.block<3, 3>(3 * b, 3 * b).trace();
+    }
+  }
+  return (err.array() / bound.array()).sqrt();
+}
+
 }  // namespace axzb::testing
 
 #endif  // AXZB_TESTS_TEST_UTIL_H_

@@ -4,7 +4,7 @@
 
 #include "axzb/app/json_io.h"
 #include "axzb/calibration/calibrate.h"
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "cli_common.h"
 
 namespace axzb::cli {

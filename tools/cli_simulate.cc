@@ -4,8 +4,8 @@
 
 #include "axzb/app/json_io.h"
 #include "axzb/calibration/calibrate.h"
-#include "axzb/calibration/method.h"
 #include "axzb/calibration/robust.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/model/metrics.h"
 #include "axzb/simulation/outliers.h"
 #include "cli_common.h"

@@ -252,7 +252,10 @@ std::string ReportToJson(const CalibrationReport& report, Method method) {
                       {"rms_translation", rms.translation},
                       {"pairs", per_pair}};
   out["info"] = json::object();
-  for (const auto& [key, value] : r.info) out["info"][key] = value;
+  for (const SummaryField& field : SummaryFields(r.summary)) out["info"][field.name] = field.value;
+  if (r.robust) {
+    for (const SummaryField& field : r.robust->Fields()) out["info"][field.name] = field.value;
+  }
   out["warnings"] = r.warnings;
   out["diagnostics"] = DiagnosticsToJson(report.diagnostics);
   if (r.inliers) out["inliers"] = *r.inliers;

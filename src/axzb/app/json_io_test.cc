@@ -1,7 +1,7 @@
 #include "axzb/app/json_io.h"
 
-#include <nlohmann/json.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "axzb/core/so3.h"
 #include "test_util.h"

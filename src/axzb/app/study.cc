@@ -25,6 +25,7 @@
 #include "axzb/core/so3.h"
 #include "axzb/model/metrics.h"
 #include "axzb/model/uncertainty.h"
+#include "axzb/numerics/statistics.h"
 
 extern char** environ;
 

@@ -22,20 +22,11 @@
 // single-thread time of one solve; it is measured while the other workers
 // run too: compare methods within one run, not across machines or loads.
 //
-// Trials. The default kDefaultStudyTrials = 200 was chosen by measurement
-// on an 800-trial default study (uniform noise; the methods registered then:
-// kronecker, kronecker-paper, zhuang, dornaika, dornaika-lm, ml), comparing
-// the medians over the first T trials with those over the first 2T, for every
-// (case 2-4, n, method, TruthError field):
-//     T = 100 vs 200: median change 3.1%, 90th percentile 10%, largest 36%
-//     T = 200 vs 400: median change 2.3%, 90th percentile  7%, largest 25%
-//     T = 400 vs 800: median change 1.6%, 90th percentile  5%, largest 13%
-// (roughly 1/sqrt(T); the largest changes are heavy-tailed entries: zhuang,
-// kronecker-paper at few stations). 200 keeps 90% of the medians within 7%,
-// so method differences of the size the paper discusses (factors) are
-// resolved, and the full study stays at minutes with slow iterative methods
-// (mpso). Every summary.md repeats the check on its own run (first half of
-// the trials against all, MedianStability()).
+// Trials. kDefaultStudyTrials = 200 resolves method differences of the size
+// the paper discusses (factors) while keeping the full study at minutes
+// (the measurement that chose it: README, "Results"); every summary.md
+// checks its own run (the medians of the first half of the trials against
+// all, MedianStability()).
 //
 // Failed solves (status != ok: too few pairs, degenerate data, no
 // convergence, ...) are kept as rows with their status and message; medians
@@ -70,7 +61,7 @@
 #include <string>
 #include <vector>
 
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/core/status.h"
 #include "axzb/model/metrics.h"
 #include "axzb/simulation/simulator.h"

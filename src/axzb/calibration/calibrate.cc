@@ -6,9 +6,13 @@
 
 #include <Eigen/LU>
 
+#include "axzb/calibration/internal/diagnostics_core.h"
+#include "axzb/calibration/internal/dispatch.h"
+#include "axzb/calibration/internal/robust_core.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/metrics.h"
+#include "axzb/numerics/statistics.h"
 
 namespace axzb {
 
@@ -44,11 +48,11 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
     return report;
   }
   const MethodInfo& info = GetMethodInfo(options.method);
-  Check check = CheckPairs(problem.pairs,
-                          options.robust ? std::max(info.min_pairs, kRobustMinPairs) : info.min_pairs);
+  Check check = options.robust ? internal::CheckRobustInput(options.method, problem)
+                               : CheckPairs(problem.pairs, info.min_pairs);
   if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
   if (!check.ok()) {
-    report.result = Failure(check.status, check.message);
+    report.result = Failure(check);
     return report;
   }
 
@@ -59,19 +63,23 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
     Snap(&pair.A);
     Snap(&pair.B);
   }
+  check = CheckObservable(prepared.pairs, internal::ObservabilityTolerance(options.method, options.solver));
+  if (!check.ok()) {
+    report.result = Failure(check);
+    return report;
+  }
 
   std::vector<double> seconds;
   for (int k = 0; k < options.repeat; ++k) {
     const auto start = std::chrono::steady_clock::now();
-    report.result = options.robust
-                        ? SolveRobust(options.method, prepared, options.solver, options.robust_options)
-                        : Solve(options.method, prepared, options.solver);
+    report.result = options.robust ? internal::RobustCore(options.method, prepared, options.solver,
+                                                          options.robust_options)
+                                   : internal::SolveCore(options.method, prepared, options.solver);
     const auto stop = std::chrono::steady_clock::now();
     seconds.push_back(std::chrono::duration<double>(stop - start).count());
     if (!report.result.ok()) break;
   }
-  std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
-  report.solve_seconds = seconds[seconds.size() / 2];
+  report.solve_seconds = Median(seconds);
 
   CalibrationResult& result = report.result;
   if (!result.ok()) return report;
@@ -87,12 +95,7 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
   diagnostics.use = result.inliers.value_or(std::vector<bool>());
   diagnostics.inverted_A = options.invert_A;
   diagnostics.inverted_B = options.invert_B;
-  const StatusOr<Diagnostics> diagnosed = ComputeDiagnostics(prepared, result.X, result.Z, diagnostics);
-  if (!diagnosed.ok()) {
-    result = Failure(diagnosed.check.status, "diagnostics: " + diagnosed.check.message);
-    return report;
-  }
-  report.diagnostics = diagnosed.value;
+  report.diagnostics = internal::DiagnosticsCore(prepared, result.X, result.Z, diagnostics);
   result.warnings.insert(result.warnings.end(), report.diagnostics.warnings.begin(),
                          report.diagnostics.warnings.end());
   return report;

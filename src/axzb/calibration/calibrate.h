@@ -1,9 +1,10 @@
 // The full calibration path that the CLI and the bindings call:
 // validate -> adapt conventions -> solve -> check -> diagnose -> report.
 //
-//  1. Options and data are validated (validate.h): every pair finite, its
-//     rotation blocks rotations within kRotationTolerance, at least the
-//     method's minimum number of pairs, the noise model (if any) sane.
+//  1. Options and data are validated, once (validate.h): every pair finite,
+//     its rotation blocks rotations within kRotationTolerance, at least the
+//     method's minimum number of pairs, the noise model (if any) sane, the
+//     motion observable (after step 2). What follows trusts them.
 //  2. Inputs in another convention are inverted (invert_A, invert_B; see
 //     problem.h for which conventions need which).
 //  3. Rotation blocks that pass validation but are not orthonormal to 1e-12
@@ -26,10 +27,10 @@
 #include <string>
 
 #include "axzb/calibration/diagnostics.h"
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/result.h"
 #include "axzb/calibration/robust.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
 
 namespace axzb {
 

@@ -60,13 +60,17 @@ TEST(Calibrate, ValidatesBeforeSolving) {
             Status::kInvalidOptions);
 }
 
-TEST(Calibrate, RepeatTimesTheSolve) {
+// Repeating the solve (for timing) changes nothing in the result.
+TEST(Calibrate, RepeatGivesTheSameResult) {
+  const Problem problem = PaperData(10, NoiseCase::kOnA).problem;
   CalibrateOptions o;
+  const CalibrationReport once = Calibrate(problem, o);
   o.repeat = 5;
-  const CalibrationReport r = Calibrate(PaperData(10, NoiseCase::kOnA).problem, o);
-  ASSERT_TRUE(r.result.ok());
-  EXPECT_GT(r.solve_seconds, 0.0);
-  EXPECT_LT(r.solve_seconds, 1.0);
+  const CalibrationReport repeated = Calibrate(problem, o);
+  ASSERT_TRUE(once.result.ok() && repeated.result.ok());
+  EXPECT_EQ(once.result.X.ToMatrix(), repeated.result.X.ToMatrix());
+  EXPECT_EQ(once.result.Z.ToMatrix(), repeated.result.Z.ToMatrix());
+  EXPECT_GT(repeated.solve_seconds, 0.0);  // measured
 }
 
 }  // namespace

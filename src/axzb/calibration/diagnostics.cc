@@ -5,15 +5,20 @@
 #include <cstdio>
 #include <limits>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include "axzb/calibration/robust.h"
+#include "axzb/calibration/internal/diagnostics_core.h"
+#include "axzb/calibration/internal/text.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/metrics.h"
+#include "axzb/model/noise.h"
+#include "axzb/model/residual.h"
 #include "axzb/model/uncertainty.h"
+#include "axzb/numerics/information.h"
+#include "axzb/numerics/statistics.h"
+#include "axzb/solvers/internal/cores.h"
 
 namespace axzb {
 
@@ -40,6 +45,7 @@ bool DiagnosticsOptions::IsValid(std::string* error) const {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMaxSpreadPairs = 200;
 
 std::string Fmt(const char* format, double v) {
@@ -100,27 +106,17 @@ RotationDetermination Determination(const Eigen::Matrix3d& C_w) {
 
 void MeasureInformation(const std::vector<PosePair>& used, const Rigid3& X, const Rigid3& Z,
                         const NoiseModel& noise, Diagnostics* d) {
-  using Matrix12d = Eigen::Matrix<double, 12, 12>;
-  const Matrix12d F = InformationMatrix(used, X, Z, noise);
-  const Eigen::Matrix<double, 12, 1> scale = F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Matrix12d Fn = scale.asDiagonal() * F * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Matrix12d> eig(Fn);
-  const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(11);
-  if (!(lo > 1e-15 * hi)) {
-    d->information_condition = kInf;
-    return;
-  }
-  d->information_condition = hi / lo;
-  const Matrix12d Cn = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
-                       eig.eigenvectors().transpose();
-  const Matrix12d C = scale.asDiagonal() * Cn * scale.asDiagonal();
-  d->X = Determination(C.block<3, 3>(0, 0));
-  d->Z = Determination(C.block<3, 3>(6, 6));
+  const InformationInverse<12> inverse = InvertInformation(InformationMatrix(used, X, Z, noise));
+  d->information_condition = inverse.condition;
+  if (inverse.singular) return;
+  d->X = Determination(inverse.covariance.block<3, 3>(0, 0));
+  d->Z = Determination(inverse.covariance.block<3, 3>(6, 6));
 }
 
-// sqrt(median(|e_rot|^2 + |e_t|^2 / L^2)) of `kronecker` on `pairs`.
+// sqrt(median(|e_rot|^2 + |e_t|^2 / L^2)) of `kronecker` on `pairs`
+// (valid, as the inverse of valid poses; a degenerate system fails).
 double ConventionScore(const Problem& problem, const KroneckerOptions& options, double length) {
-  const CalibrationResult fit = SolveKronecker(problem, options);
+  const Solution<KroneckerSummary> fit = internal::KroneckerCore(problem, options);
   if (!fit.ok()) return kInf;
   std::vector<double> s;
   for (const PosePair& pair : problem.pairs) {
@@ -139,12 +135,8 @@ std::string ConventionAdvice(char side, bool already) {
 
 StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X,
                                          const Rigid3& Z, const DiagnosticsOptions& options) {
-  StatusOr<Diagnostics> out;
   std::string error;
-  if (!options.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
-  }
+  if (!options.IsValid(&error)) return {Check::Fail(Status::kInvalidOptions, error), {}};
   const std::vector<PosePair>& pairs = problem.pairs;
   Check check = CheckPairs(pairs, 3);
   if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
@@ -155,27 +147,33 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
                                                    std::to_string(options.use.size()) + " for " +
                                                    std::to_string(pairs.size()) + " pairs");
   }
-  std::vector<bool> use = options.use.empty() ? std::vector<bool>(pairs.size(), true) : options.use;
+  if (check.ok() && !options.use.empty() &&
+      std::count(options.use.begin(), options.use.end(), true) < 3) {
+    check = Check::Fail(Status::kTooFewPairs,
+                        "diagnostics: need at least 3 used pairs, got " +
+                            std::to_string(std::count(options.use.begin(), options.use.end(), true)));
+  }
+  if (!check.ok()) return {check, {}};
+  return {Check::Ok(), internal::DiagnosticsCore(problem, X, Z, options)};
+}
+
+Diagnostics internal::DiagnosticsCore(const Problem& problem, const Rigid3& X, const Rigid3& Z,
+                                      const DiagnosticsOptions& options) {
+  const std::vector<PosePair>& pairs = problem.pairs;
+  const std::vector<bool> use =
+      options.use.empty() ? std::vector<bool>(pairs.size(), true) : options.use;
   std::vector<PosePair> used;
   for (size_t i = 0; i < pairs.size(); ++i) {
     if (use[i]) used.push_back(pairs[i]);
   }
-  if (check.ok() && used.size() < 3) {
-    check = Check::Fail(Status::kTooFewPairs, "diagnostics: need at least 3 used pairs, got " +
-                                                  std::to_string(used.size()));
-  }
-  if (!check.ok()) {
-    out.check = check;
-    return out;
-  }
-
-  Diagnostics& d = out.value;
+  Diagnostics d;
   const int n = static_cast<int>(used.size());
   d.num_pairs = static_cast<int>(pairs.size());
   d.num_used = n;
-  const bool model_given = problem.noise && !IsExactNoise(*problem.noise);
+  const std::optional<NoiseModel> given = GivenNoise(problem);
+  const bool model_given = given.has_value();
   d.noise_estimated = !model_given;
-  d.noise = model_given ? *problem.noise : MedianNoiseEstimate(pairs, X, Z, use);
+  d.noise = model_given ? *given : MedianNoiseEstimate(pairs, X, Z, use);
   MeasureMotion(used, &d);
   MeasureInformation(used, X, Z, d.noise, &d);
   d.residuals = PairResiduals(pairs, X, Z);
@@ -232,19 +230,16 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
   // Rule 4.
   int flagged = 0;
   if (n >= options.min_pairs && d.median_whitened > 0.0) {
-    const double q = ChiSquare6Quantile(options.outlier_probability);
-    std::string list;
+    const double q = ChiSquareQuantile(6, options.outlier_probability);
+    std::vector<std::string> items;
     for (size_t i = 0; i < pairs.size(); ++i) {
       const double ratio = d.whitened[i] / d.median_whitened;
       if (!use[i] || !(ratio > options.outlier_ratio && d2[i] > q)) continue;
-      if (flagged++ < 10) {
-        list += (list.empty() ? "" : ", ") + std::string("pairs[") + std::to_string(i) + "] (" +
-                Fmt("%.0f", ratio) + "x)";
-      }
+      ++flagged;
+      items.push_back("pairs[" + std::to_string(i) + "] (" + Fmt("%.0f", ratio) + "x)");
     }
-    if (flagged > 10) list += ", ...";
     if (flagged > 0) {
-      d.warnings.push_back(list + (flagged == 1 ? ": residual" : ": residuals") +
+      d.warnings.push_back(internal::ListFirst(items) + (flagged == 1 ? ": residual" : ": residuals") +
                            " far above the median (" + Fmt("%g", options.outlier_ratio) +
                            "x or more): likely outliers (a mis-detected target, a pose recorded at "
                            "the wrong moment); check them or use --robust");
@@ -252,7 +247,7 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
   }
   // Rule 5.
   if (model_given && n >= options.min_pairs && flagged == 0) {
-    const double expected = ChiSquare6Quantile(0.5) * (1.0 - 2.0 / n);
+    const double expected = ChiSquareQuantile(6, 0.5) * (1.0 - 2.0 / n);
     d.noise_model_ratio = std::sqrt(Median(used_d2) / expected);
     if (d.noise_model_ratio > options.noise_ratio) {
       d.warnings.push_back("the residuals are " + Fmt("%.2g", d.noise_model_ratio) +
@@ -265,7 +260,11 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
                            "pessimistic; the uncertainty is overstated");
     }
   }
-  // Rule 6.
+  // Rule 6, where it can decide.
+  if (pairs.size() < 4) {
+    d.convention = {kNaN, kNaN, kNaN};
+    return d;
+  }
   const double length = CharacteristicLength(pairs);
   Problem inverted_A = problem, inverted_B = problem;
   for (PosePair& pair : inverted_A.pairs) pair.A = pair.A.Inverse();
@@ -274,7 +273,7 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
   d.convention.invert_A = ConventionScore(inverted_A, options.kronecker, length);
   d.convention.invert_B = ConventionScore(inverted_B, options.kronecker, length);
   const double inverted = std::min(d.convention.invert_A, d.convention.invert_B);
-  if (pairs.size() >= 4 && inverted < options.convention_ratio * d.convention.as_given) {
+  if (inverted < options.convention_ratio * d.convention.as_given) {
     d.warnings.push_back(
         "the A_i or the B_i look inverted: with every A_i (or every B_i) inverted the data fit " +
         Fmt("%.0f", d.convention.as_given / inverted) +
@@ -283,7 +282,7 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
         " if the A_i are camera_from_target (OpenCV, PnP), or " + ConventionAdvice('B', options.inverted_B) +
         " if the B_i are flange_from_base");
   }
-  return out;
+  return d;
 }
 
 }  // namespace axzb

@@ -27,10 +27,9 @@
 //  - Residuals, per pair and RMS (metrics.h), and the whitened size
 //    d_i = sqrt(e_i^T S_i^-1 e_i) (chi with 6 degrees of freedom under the
 //    model).
-// Noise model: the given one; without one, or with an all-zero one (exact
-// data give no scale), isotropic noise on A estimated robustly from the
-// residuals (MedianNoiseEstimate, robust.h) and only residual-relative
-// thresholds apply.
+// Noise model: the given one; without one (GivenNoise, model/noise.h),
+// isotropic noise on A estimated robustly from the residuals
+// (MedianNoiseEstimate) and only residual-relative thresholds apply.
 //
 // Warning rules, each independent (the first words of each are fixed, tests
 // and scripts may look for them):
@@ -77,7 +76,7 @@
 //     of the frames decides. For the same reason both sides inverted is a
 //     valid problem (X and Z swapped) and goes unnoticed, as does an
 //     eye-to-hand setup read as eye-in-hand (problem.h). Needs at least 4
-//     pairs (3 pairs fit nearly anything).
+//     pairs (3 pairs fit nearly anything): not computed below.
 // Rule 3 needs a noise scale: without a given model it is skipped below
 // min_pairs pairs (residuals of so few pairs give none).
 #ifndef AXZB_CALIBRATION_DIAGNOSTICS_H_
@@ -91,8 +90,8 @@
 #include "axzb/core/problem.h"
 #include "axzb/core/rigid3.h"
 #include "axzb/core/status.h"
+#include "axzb/model/metrics.h"
 #include "axzb/solvers/kronecker.h"
-#include "axzb/solvers/result.h"
 
 namespace axzb {
 
@@ -128,7 +127,7 @@ struct RotationDetermination {
 
 // Rule 6's scores: sqrt(median(|e_rot|^2 + |e_t|^2 / L^2)) of `kronecker`
 // on the data as given and with one side inverted (infinity when that solve
-// fails).
+// fails; NaN, not computed, below 4 pairs).
 struct ConventionScores {
   double as_given = 0.0;
   double invert_A = 0.0;

@@ -5,13 +5,16 @@
 #include <cstdlib>
 #include <limits>
 
-#include <Eigen/Cholesky>
-
+#include "axzb/calibration/internal/dispatch.h"
+#include "axzb/calibration/internal/robust_core.h"
+#include "axzb/calibration/internal/text.h"
 #include "axzb/core/random.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
-#include "axzb/model/metrics.h"
-#include "axzb/model/uncertainty.h"
+#include "axzb/model/noise.h"
+#include "axzb/model/residual.h"
+#include "axzb/numerics/statistics.h"
+#include "axzb/solvers/internal/cores.h"
 
 namespace axzb {
 
@@ -39,64 +42,7 @@ bool RobustOptions::IsValid(std::string* error) const {
   return true;
 }
 
-double ChiSquare6Quantile(double p) {
-  const auto cdf = [](double x) {
-    return 1.0 - std::exp(-0.5 * x) * (1.0 + 0.5 * x + 0.125 * x * x);
-  };
-  double lo = 0.0, hi = 1.0;
-  while (cdf(hi) < p) hi *= 2.0;
-  for (int k = 0; k < 200 && hi - lo > 1e-14 * hi; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (cdf(mid) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-bool IsExactNoise(const NoiseModel& noise) {
-  return noise.A.rotation_rad == 0.0 && noise.A.translation == 0.0 &&
-         noise.B.rotation_rad == 0.0 && noise.B.translation == 0.0;
-}
-
-std::vector<double> SquaredWhitenedResiduals(const std::vector<PosePair>& pairs,
-                                             const Rigid3& X, const Rigid3& Z,
-                                             const NoiseModel& noise) {
-  std::vector<double> d2(pairs.size());
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const Matrix6d S = ResidualCovariance(NoiseBJacobian(pairs[i], X, Z), noise);
-    const Vector6d e = PairError(pairs[i], X, Z);
-    d2[i] = e.dot(Eigen::LLT<Matrix6d>(S).solve(e));
-  }
-  return d2;
-}
-
 namespace {
-
-constexpr double kChiSquare3Median = 2.365973884375338;
-
-NoiseModel IsotropicOnA(double rotation_rad, double translation, double length) {
-  NoiseModel model;
-  model.A.rotation_rad = std::max(rotation_rad, 1e-12);
-  model.A.translation = std::max(translation, 1e-12 * length);
-  return model;
-}
-
-// The RMS counterpart of MedianNoiseEstimate for the final classification:
-// per component sum |e|^2 / (3 k - 6) over the k used pairs (12 parameters).
-NoiseModel RmsNoiseEstimate(const std::vector<PosePair>& pairs, const Rigid3& X,
-                            const Rigid3& Z, const std::vector<bool>& use) {
-  double rot2 = 0.0, trans2 = 0.0;
-  int k = 0;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    if (!use[i]) continue;
-    const Vector6d e = PairError(pairs[i], X, Z);
-    rot2 += e.head<3>().squaredNorm();
-    trans2 += e.tail<3>().squaredNorm();
-    ++k;
-  }
-  const double dof = std::max(1.0, 3.0 * k - 6.0);
-  return IsotropicOnA(std::sqrt(rot2 / dof), std::sqrt(trans2 / dof),
-                      CharacteristicLength(pairs));
-}
 
 std::vector<PosePair> Subset(const std::vector<PosePair>& pairs, const std::vector<bool>& use) {
   std::vector<PosePair> out;
@@ -122,16 +68,13 @@ struct Hypothesis {
 class Scorer {
  public:
   Scorer(const Problem& problem, double threshold)
-      : problem_(problem),
-        threshold_(threshold),
-        model_given_(problem.noise && !IsExactNoise(*problem.noise)) {}
+      : problem_(problem), threshold_(threshold), given_(GivenNoise(problem)) {}
 
   Hypothesis Score(const Rigid3& X, const Rigid3& Z) const {
     Hypothesis h;
     h.X = X;
     h.Z = Z;
-    const NoiseModel model =
-        model_given_ ? *problem_.noise : MedianNoiseEstimate(problem_.pairs, X, Z);
+    const NoiseModel model = given_ ? *given_ : MedianNoiseEstimate(problem_.pairs, X, Z);
     const std::vector<double> d2 = SquaredWhitenedResiduals(problem_.pairs, X, Z, model);
     h.inliers.resize(d2.size());
     double msac = 0.0;
@@ -139,7 +82,7 @@ class Scorer {
       h.inliers[i] = d2[i] <= threshold_;
       msac += std::min(d2[i], threshold_);
     }
-    h.score = model_given_ ? msac : model.A.rotation_rad * model.A.translation;
+    h.score = given_ ? msac : model.A.rotation_rad * model.A.translation;
     if (!std::isfinite(h.score)) h.score = std::numeric_limits<double>::infinity();
     return h;
   }
@@ -147,34 +90,28 @@ class Scorer {
  private:
   const Problem& problem_;
   const double threshold_;
-  const bool model_given_;
+  const std::optional<NoiseModel> given_;
 };
 
-// `kronecker` on the flagged pairs; nullopt-like failure as !ok().
-CalibrationResult KroneckerOn(const Problem& problem, const std::vector<bool>& use,
-                              const KroneckerOptions& options) {
+// `kronecker` on the flagged pairs (validated here: a subset of valid pairs
+// may still be degenerate); a failure as !ok().
+Solution<KroneckerSummary> KroneckerOn(const Problem& problem, const std::vector<bool>& use,
+                                       const KroneckerOptions& options) {
   Problem sub;
   sub.pairs = Subset(problem.pairs, use);
   sub.noise = problem.noise;
   if (sub.pairs.size() < 3) return Failure(Status::kTooFewPairs, "fewer than 3 pairs");
-  return SolveKronecker(sub, options);
+  const Check check = CheckObservable(sub.pairs, options.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::KroneckerCore(sub, options);
 }
 
 }  // namespace
 
-NoiseModel MedianNoiseEstimate(const std::vector<PosePair>& pairs, const Rigid3& X,
-                               const Rigid3& Z, const std::vector<bool>& use) {
-  std::vector<double> rot2, trans2;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    if (!use.empty() && !use[i]) continue;
-    const Vector6d e = PairError(pairs[i], X, Z);
-    rot2.push_back(e.head<3>().squaredNorm());
-    trans2.push_back(e.tail<3>().squaredNorm());
-  }
-  if (rot2.empty()) return IsotropicOnA(0.0, 0.0, CharacteristicLength(pairs));
-  return IsotropicOnA(std::sqrt(Median(rot2) / kChiSquare3Median),
-                      std::sqrt(Median(trans2) / kChiSquare3Median),
-                      CharacteristicLength(pairs));
+Check internal::CheckRobustInput(Method method, const Problem& problem) {
+  Check check = CheckPairs(problem.pairs, std::max(kRobustMinPairs, GetMethodInfo(method).min_pairs));
+  if (check.status == Status::kTooFewPairs) check.message = "robust: " + check.message;
+  return check;
 }
 
 CalibrationResult SolveRobust(Method method, const Problem& problem,
@@ -183,17 +120,20 @@ CalibrationResult SolveRobust(Method method, const Problem& problem,
   if (!options.IsValid(&error) || !solver.IsValid(&error)) {
     return Failure(Status::kInvalidOptions, error);
   }
+  Check check = internal::CheckRobustInput(method, problem);
+  if (check.ok()) {
+    check = CheckProblem(problem, 0, internal::ObservabilityTolerance(method, solver));
+  }
+  if (!check.ok()) return Failure(check);
+  return internal::RobustCore(method, problem, solver, options);
+}
+
+CalibrationResult internal::RobustCore(Method method, const Problem& problem,
+                                       const SolverOptions& solver, const RobustOptions& options) {
   const std::vector<PosePair>& pairs = problem.pairs;
   const int n = static_cast<int>(pairs.size());
-  Check check = CheckPairs(pairs, std::max(kRobustMinPairs, GetMethodInfo(method).min_pairs));
-  if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
-  if (check.ok()) check = CheckObservable(pairs, solver.kronecker.observability_tolerance_rad);
-  if (!check.ok()) {
-    if (check.status == Status::kTooFewPairs) check.message = "robust: " + check.message;
-    return Failure(check.status, check.message);
-  }
 
-  const double threshold = ChiSquare6Quantile(options.inlier_probability);
+  const double threshold = ChiSquareQuantile(6, options.inlier_probability);
   const Scorer scorer(problem, threshold);
   Rng rng(options.seed);
   Hypothesis best;
@@ -208,12 +148,13 @@ CalibrationResult SolveRobust(Method method, const Problem& problem,
         ++drawn;
       }
     }
-    const CalibrationResult h = KroneckerOn(problem, sample, solver.kronecker);
+    const Solution<KroneckerSummary> h = KroneckerOn(problem, sample, solver.kronecker);
     if (!h.ok()) continue;
     Hypothesis candidate = scorer.Score(h.X, h.Z);
     if (!(candidate.score < best.score)) continue;
     for (int step = 0; step < options.local_steps; ++step) {
-      const CalibrationResult refined = KroneckerOn(problem, candidate.inliers, solver.kronecker);
+      const Solution<KroneckerSummary> refined =
+          KroneckerOn(problem, candidate.inliers, solver.kronecker);
       if (!refined.ok()) break;
       Hypothesis better = scorer.Score(refined.X, refined.Z);
       if (!(better.score < candidate.score)) break;
@@ -235,16 +176,28 @@ CalibrationResult SolveRobust(Method method, const Problem& problem,
                        "small, or the convention wrong?)");
   }
 
-  const bool model_given = problem.noise && !IsExactNoise(*problem.noise);
+  const std::optional<NoiseModel> given = GivenNoise(problem);
   MlOptions ml = solver.ml;
   ml.loss = options.loss;
   ml.loss_scale = options.loss_scale;
-  const auto fit_on = [&](const std::vector<bool>& use, bool with_ml) {
+  // A subset of valid pairs is valid, but may be degenerate or too small.
+  const auto fit_on = [&](const std::vector<bool>& use, bool with_ml) -> CalibrationResult {
     Problem sub;
     sub.pairs = Subset(pairs, use);
     sub.noise = problem.noise;
-    CalibrationResult fit = with_ml ? SolveKronecker(sub, ml.start) : Solve(method, sub, solver);
-    if (with_ml && fit.ok()) fit = RefineMl(sub, fit.X, fit.Z, ml);
+    const Method fitted = with_ml ? Method::kMl : method;
+    CalibrationResult fit;
+    Check check = CheckPairs(sub.pairs, GetMethodInfo(fitted).min_pairs);
+    if (check.ok()) check = CheckObservable(sub.pairs, internal::ObservabilityTolerance(fitted, solver));
+    if (!check.ok()) {
+      fit = Failure(check);
+    } else if (with_ml) {
+      const Solution<KroneckerSummary> start = KroneckerCore(sub, ml.start);
+      fit = start.ok() ? CalibrationResult(RefineMlCore(sub, start.X, start.Z, ml))
+                       : CalibrationResult(Failure(start.status, start.message));
+    } else {
+      fit = SolveCore(method, sub, solver);
+    }
     if (!fit.ok()) {
       fit.message = "robust: on the " + std::to_string(sub.pairs.size()) + " inlier pairs: " + fit.message;
     }
@@ -258,7 +211,7 @@ CalibrationResult SolveRobust(Method method, const Problem& problem,
     ++rounds;
     fit = fit_on(fitted, true);
     if (!fit.ok()) return fit;
-    model = model_given ? *problem.noise : RmsNoiseEstimate(pairs, fit.X, fit.Z, fitted);
+    model = given ? *given : EstimateNoise(pairs, fit.X, fit.Z, fitted);
     const std::vector<double> d2 = SquaredWhitenedResiduals(pairs, fit.X, fit.Z, model);
     classified.assign(n, false);
     for (int i = 0; i < n; ++i) classified[i] = d2[i] <= threshold;
@@ -278,29 +231,24 @@ CalibrationResult SolveRobust(Method method, const Problem& problem,
   CalibrationResult result = fit;
   result.inliers = classified;
   const int inliers = Count(classified);
-  result.info["robust_inliers"] = inliers;
-  result.info["robust_outliers"] = n - inliers;
-  result.info["robust_samples"] = samples;
-  result.info["robust_rounds"] = rounds;
-  result.info["robust_threshold"] = threshold;
-  result.info["robust_noise_estimated"] = model_given ? 0.0 : 1.0;
-  if (!model_given) {
-    result.info["robust_rotation_sigma_deg"] = model.A.rotation_rad * kDegPerRad;
-    result.info["robust_translation_sigma"] = model.A.translation;
+  RobustSummary& summary = result.robust.emplace();
+  summary.inliers = inliers;
+  summary.outliers = n - inliers;
+  summary.samples = samples;
+  summary.rounds = rounds;
+  summary.threshold = threshold;
+  summary.noise_estimated = !given;
+  if (!given) {
+    summary.rotation_sigma_deg = model.A.rotation_rad * kDegPerRad;
+    summary.translation_sigma = model.A.translation;
   }
   if (inliers < n) {
-    std::string list;
-    int listed = 0;
+    std::vector<std::string> outliers;
     for (int i = 0; i < n; ++i) {
-      if (classified[i]) continue;
-      if (listed == 10) {
-        list += ", ...";
-        break;
-      }
-      list += (listed++ ? ", pairs[" : "pairs[") + std::to_string(i) + "]";
+      if (!classified[i]) outliers.push_back("pairs[" + std::to_string(i) + "]");
     }
     result.warnings.push_back("robust: " + std::to_string(n - inliers) + " of " + std::to_string(n) +
-                              " pairs judged outliers and left out: " + list);
+                              " pairs judged outliers and left out: " + internal::ListFirst(outliers));
   }
   if (2 * inliers < n) {
     result.warnings.push_back("robust: only " + std::to_string(inliers) + " of " + std::to_string(n) +

@@ -6,7 +6,7 @@
 // passed inverted for that station only. One such pair moves every
 // least-squares method (the closed forms and `ml` alike) by far more than the
 // noise. This layer sits over the solvers (STYLE.md item 5) and uses only the
-// dispatcher (method.h), `kronecker` and RefineMl (ml.h).
+// dispatcher (solve.h), `kronecker` and RefineMl (ml.h).
 //
 // Inlier test. The residual of pair i is e_i = A_i (-) Z B_i X^-1 with its
 // first-order covariance S_i (uncertainty.h); under the model
@@ -14,13 +14,11 @@
 // pair is an inlier when d_i^2 <= q, q the chi-square-6 quantile of
 // `inlier_probability` (0.999: q = 22.46; a clean pair is rejected with
 // probability ~1e-3 when the model is right).
-//  - With a noise model (problem.noise, not all zero) S_i comes from it.
-//  - Without one (or with an all-zero model, which gives no scale) the noise
-//    is taken as isotropic on A, as `ml` does, with deviations estimated from
-//    the residuals: while searching, robustly, from the median squared
-//    rotation and translation residuals over all pairs (MedianNoiseEstimate;
-//    breakdown point 50%); for the final classification, from the RMS of the
-//    inliers' residuals corrected for the 12 fitted parameters.
+//  - With a noise model (GivenNoise, model/noise.h) S_i comes from it.
+//  - Without one the noise is taken as isotropic on A, as `ml` does, with
+//    deviations estimated from the residuals: while searching, robustly
+//    (MedianNoiseEstimate; breakdown point 50%); for the final
+//    classification, from the inliers' residuals (EstimateNoise).
 //
 // Algorithm.
 //  1. Hypotheses: `kronecker` (the closed form, microseconds) on 3 pairs
@@ -65,9 +63,9 @@
 #include <string>
 #include <vector>
 
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/result.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
 
 namespace axzb {
 
@@ -99,39 +97,12 @@ struct RobustOptions {
   bool IsValid(std::string* error) const;
 };
 
-// info keys, beside those of the method: "robust_inliers",
-// "robust_outliers", "robust_samples", "robust_rounds",
-// "robust_threshold" (q), "robust_noise_estimated" (0/1) and, when 1,
-// "robust_rotation_sigma_deg", "robust_translation_sigma" (the final
-// estimated deviations). `inliers` holds one flag per pair, input order.
-// A warning lists the pairs left out.
+// The result of `method` on the inliers, with `robust` (RobustSummary) and
+// `inliers` (one flag per pair, input order) filled; a warning lists the
+// pairs left out.
 CalibrationResult SolveRobust(Method method, const Problem& problem,
                               const SolverOptions& solver = {},
                               const RobustOptions& options = {});
-
-// Building blocks, shared with diagnostics.h.
-
-// The chi-square quantile with 6 degrees of freedom: P(chi2_6 <= q) = p,
-// 0 < p < 1 (closed-form CDF, inverted by bisection to rounding).
-double ChiSquare6Quantile(double p);
-
-// True when every deviation of the model is zero (exact data): such a model
-// gives no scale for residuals.
-bool IsExactNoise(const NoiseModel& noise);
-
-// d_i^2 = e_i^T S_i^-1 e_i of every pair at (X, Z) under `noise`
-// (uncertainty.h: PairError, ResidualCovariance; zero levels floored).
-std::vector<double> SquaredWhitenedResiduals(const std::vector<PosePair>& pairs,
-                                             const Rigid3& X, const Rigid3& Z,
-                                             const NoiseModel& noise);
-
-// Isotropic noise on A from the residuals at (X, Z) of the pairs with
-// use[i] (all when `use` is empty), robustly: sigma^2 = median |e|^2 /
-// 2.366 (the median of chi-square-3) for the rotation and the translation
-// parts apart. Floored at 1e-12 rad and 1e-12 CharacteristicLength, so that
-// exact data (residuals at rounding) are not split by rounding.
-NoiseModel MedianNoiseEstimate(const std::vector<PosePair>& pairs, const Rigid3& X,
-                               const Rigid3& Z, const std::vector<bool>& use = {});
 
 }  // namespace axzb
 

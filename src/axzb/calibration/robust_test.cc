@@ -32,12 +32,6 @@ double Mahalanobis(const CalibrationResult& a, const CalibrationResult& b) {
   return std::sqrt(e.dot(b.uncertainty->covariance.ldlt().solve(e)));
 }
 
-TEST(ChiSquare6, Quantiles) {
-  EXPECT_NEAR(ChiSquare6Quantile(0.5), 5.348120627, 1e-8);
-  EXPECT_NEAR(ChiSquare6Quantile(0.99), 16.811893829, 1e-8);
-  EXPECT_NEAR(ChiSquare6Quantile(0.999), 22.457744484, 1e-8);
-}
-
 TEST(GrossOutliers, AreWhereTheySayAndFarOutsideTheNoise) {
   const Problem clean = PaperData(20, NoiseCase::kOnBoth, 3).problem;
   OutlierOptions o;
@@ -75,9 +69,9 @@ TEST(Robust, FindsTheInliersWith30PercentOutliers) {
     std::vector<bool> expected = c.is_outlier;
     expected.flip();
     EXPECT_EQ(*r.inliers, expected);
-    EXPECT_EQ(r.info.at("robust_inliers"), 14);
-    EXPECT_EQ(r.info.at("robust_outliers"), 6);
-    EXPECT_EQ(r.info.at("robust_noise_estimated"), with_model ? 0.0 : 1.0);
+    EXPECT_EQ(r.robust->inliers, 14);
+    EXPECT_EQ(r.robust->outliers, 6);
+    EXPECT_EQ(r.robust->noise_estimated, !with_model);
     // As accurate as clean data of 14 stations: within a degree and a few mm.
     EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 0.5);
     EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 0.5);
@@ -110,7 +104,8 @@ TEST(Robust, IsDeterministic) {
   EXPECT_EQ(a.X.ToMatrix(), b.X.ToMatrix());
   EXPECT_EQ(a.Z.ToMatrix(), b.Z.ToMatrix());
   EXPECT_EQ(*a.inliers, *b.inliers);
-  EXPECT_EQ(a.info, b.info);
+  EXPECT_EQ(a.robust->samples, b.robust->samples);
+  EXPECT_EQ(a.robust->rounds, b.robust->rounds);
   // Another seed samples differently and finds the same consensus.
   RobustOptions other;
   other.seed = 99;

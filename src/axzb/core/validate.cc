@@ -126,4 +126,11 @@ Check CheckObservable(const std::vector<PosePair>& pairs, double tolerance_rad) 
   return Check::Ok();
 }
 
+Check CheckProblem(const Problem& problem, int min_pairs, double observability_tolerance_rad) {
+  Check check = CheckPairs(problem.pairs, min_pairs);
+  if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
+  if (check.ok()) check = CheckObservable(problem.pairs, observability_tolerance_rad);
+  return check;
+}
+
 }  // namespace axzb

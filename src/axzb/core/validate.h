@@ -1,4 +1,6 @@
-// Input validation shared by every entry point (solvers, Calibrate, I/O).
+// Input validation, run once at every public entry point (a solver's
+// SolveX, Calibrate, the uncertainty, the diagnostics, the readers); what
+// they call trusts its input.
 //
 // Messages name the offending item JSON-style, 0-based: "pairs[3].A".
 #ifndef AXZB_CORE_VALIDATE_H_
@@ -44,6 +46,10 @@ Check CheckNoise(const NoiseModel& noise);
 // vectors).
 Check CheckObservable(const std::vector<PosePair>& pairs,
                       double tolerance_rad = 1e-7);
+
+// A problem a solver may be given: CheckPairs(min_pairs), the noise model
+// (if any) CheckNoise, then CheckObservable(tolerance_rad).
+Check CheckProblem(const Problem& problem, int min_pairs, double observability_tolerance_rad);
 
 // Singular values (descending) of the 3 x (n-1) matrix of rotation vectors
 // Log(R_B0^T R_Bi), i = 1..n-1; zeros for fewer than 2 pairs. The spread of

@@ -56,12 +56,4 @@ PairResidual RmsResidual(const std::vector<PairResidual>& residuals) {
   return rms;
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + h, v.end());
-  if (v.size() % 2 == 1) return v[h];
-  return 0.5 * (v[h] + *std::max_element(v.begin(), v.begin() + h));
-}
-
 }  // namespace axzb

@@ -44,10 +44,6 @@ std::vector<PairResidual> PairResiduals(const std::vector<PosePair>& pairs,
 // Root mean square of each component.
 PairResidual RmsResidual(const std::vector<PairResidual>& residuals);
 
-// The median of `values`: the mean of the middle two for an even count, NaN
-// when empty. O(n) (nth_element).
-double Median(std::vector<double> values);
-
 }  // namespace axzb
 
 #endif  // AXZB_MODEL_METRICS_H_

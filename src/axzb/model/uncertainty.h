@@ -1,15 +1,9 @@
 // First-order uncertainty of (X, Z) under the noise model of CONTRACT.md,
 // and the Cramer-Rao bound.
 //
-// Residual of pair i, in the perturbation convention of the noise model
-// (R (+) w = R Exp(w), t (+) v = t + v):
-//     A^_i = Z B_i X^-1,   e_i = A_i (-) A^_i = (Log(R^_A^T R_A), t_A - t^_A).
-// To first order in the noise, e_i = n_Ai - J_Bi n_Bi with
-//     J_Bi = [ R_X               0   ]      p = R_X^T t_X,
-//            [ R_Z R_B [p]x     R_Z  ]
-// so Cov(e_i) = S_i = Sigma_A + J_Bi Sigma_B J_Bi^T (Sigma = diag(sr^2 I,
-// st^2 I) per side). With J_i = de_i / d(w_X, v_X, w_Z, v_Z) (12 columns),
-// the information of the data about (X, Z) is
+// With the residual e_i of pair i and its covariance S_i (residual.h) and
+// J_i = de_i / d(w_X, v_X, w_Z, v_Z) (12 columns), the information of the
+// data about (X, Z) is
 //     F = sum_i J_i^T S_i^-1 J_i,
 // and C = F^-1 is the first-order covariance of the maximum-likelihood
 // estimate. For noise on both A and B this is also the bound of the
@@ -17,10 +11,6 @@
 // (eliminating them by the Schur complement gives S_i, by Woodbury).
 // Evaluated at the true X, Z and the noise-free pairs with the true noise
 // model, C is the Cramer-Rao bound of every unbiased estimator.
-//
-// Zero noise levels are floored at 1e-9 of the largest level, so that an
-// exact side acts as a (numerically) hard constraint instead of making S_i
-// singular.
 #ifndef AXZB_MODEL_UNCERTAINTY_H_
 #define AXZB_MODEL_UNCERTAINTY_H_
 
@@ -30,12 +20,10 @@
 
 #include "axzb/core/problem.h"
 #include "axzb/core/status.h"
+#include "axzb/model/residual.h"
 
 namespace axzb {
 
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
-using Matrix6x12d = Eigen::Matrix<double, 6, 12>;
-using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 // First-order covariance of (X, Z) in the perturbation convention of
 // CONTRACT.md: X' = (R_X Exp(w_X), t_X + v_X), likewise Z; parameters
@@ -50,29 +38,16 @@ struct Uncertainty {
   double z_translation() const;
 };
 
-// The residual e_i of one pair alone (cheaper than LinearizePair).
-Vector6d PairError(const PosePair& pair, const Rigid3& X, const Rigid3& Z);
-
-// The residual e_i of one pair and its derivatives.
-struct PairLinearization {
-  Vector6d residual;       // e_i = (rotation, translation)
-  Matrix6x12d jacobian;    // d e_i / d(w_X, v_X, w_Z, v_Z), exact
-  Matrix6d noise_b_jacobian;  // J_Bi: d A^_i / d n_Bi, first order
-};
-PairLinearization LinearizePair(const PosePair& pair, const Rigid3& X, const Rigid3& Z);
-
-// J_Bi alone (as in PairLinearization::noise_b_jacobian).
-Matrix6d NoiseBJacobian(const PosePair& pair, const Rigid3& X, const Rigid3& Z);
-
-// S_i = Sigma_A + J_Bi Sigma_B J_Bi^T (zero levels floored, see above).
-Matrix6d ResidualCovariance(const Matrix6d& noise_b_jacobian, const NoiseModel& noise);
-
 // F = sum_i J_i^T S_i^-1 J_i at (X, Z): the information matrix, in the order
 // (w_X, v_X, w_Z, v_Z), zero levels floored. No checks: the inputs must be
 // valid (FirstOrderCovariance checks them); F may be singular.
 Eigen::Matrix<double, 12, 12> InformationMatrix(const std::vector<PosePair>& pairs,
                                                 const Rigid3& X, const Rigid3& Z,
                                                 const NoiseModel& noise);
+
+// C = F^-1 (InvertInformation of numerics/information.h: the one inversion
+// path, one threshold); kDegenerate when F is singular.
+StatusOr<Uncertainty> UncertaintyFromInformation(const Eigen::Matrix<double, 12, 12>& information);
 
 // C = F^-1 = (sum_i J_i^T S_i^-1 J_i)^-1 at (X, Z). Fails with kDegenerate when F is
 // singular (the data do not determine X and Z), kInvalidInput on a bad noise

@@ -1,7 +1,10 @@
 #include "axzb/simulation/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+
+#include <Eigen/Geometry>
 
 #include "axzb/core/random.h"
 #include "axzb/core/so3.h"
@@ -96,6 +99,27 @@ Simulation Simulate(const SimulationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) std::abort();
   Rng station_rng(DeriveSeed(options.seed, 0));
+  std::vector<Rigid3> flange_poses;
+  std::vector<Eigen::VectorXd> joints;
+  const size_t dof = options.robot.joints.size();
+  for (int i = 0; i < options.num_stations; ++i) {
+    Eigen::VectorXd q(dof);
+    for (size_t j = 0; j < dof; ++j) {
+      q(j) = station_rng.Uniform(options.robot.joints[j].min_rad,
+                                 options.robot.joints[j].max_rad);
+    }
+    flange_poses.push_back(ForwardKinematics(options.robot, q));
+    joints.push_back(q);
+  }
+  Simulation sim = SimulateStations(flange_poses, options);
+  sim.joints = joints;
+  return sim;
+}
+
+Simulation SimulateStations(const std::vector<Rigid3>& base_from_flange_poses,
+                            const SimulationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) std::abort();
   Rng noise_a_rng(DeriveSeed(options.seed, 1));
   Rng noise_b_rng(DeriveSeed(options.seed, 2));
 
@@ -110,14 +134,7 @@ Simulation Simulate(const SimulationOptions& options) {
   sim.X_true = options.X;
   sim.Z_true = options.Z;
   const Rigid3 flange_from_camera = options.X.Inverse();
-  const size_t dof = options.robot.joints.size();
-  for (int i = 0; i < options.num_stations; ++i) {
-    Eigen::VectorXd q(dof);
-    for (size_t j = 0; j < dof; ++j) {
-      q(j) = station_rng.Uniform(options.robot.joints[j].min_rad,
-                                 options.robot.joints[j].max_rad);
-    }
-    const Rigid3 base_from_flange = ForwardKinematics(options.robot, q);
+  for (const Rigid3& base_from_flange : base_from_flange_poses) {
     const Rigid3 world_from_camera = options.Z * base_from_flange * flange_from_camera;
     // Draw the noise even when it is not applied, so that each stream's
     // position depends only on the station index.
@@ -127,13 +144,31 @@ Simulation Simulate(const SimulationOptions& options) {
     pair.A = noisy_a ? noisy_a_pose : world_from_camera;
     pair.B = noisy_b ? noisy_b_pose : base_from_flange;
     sim.problem.pairs.push_back(pair);
-    sim.joints.push_back(q);
   }
   NoiseModel noise;
   if (noisy_a) noise.A = sigma;
   if (noisy_b) noise.B = sigma;
   sim.problem.noise = noise;
   return sim;
+}
+
+std::vector<Rigid3> RandomFlangePoses(int count, uint64_t seed, const Eigen::Vector3d& lo,
+                                      const Eigen::Vector3d& hi, double max_angle_rad) {
+  Rng rng(seed);
+  std::vector<Rigid3> poses;
+  for (int i = 0; i < count; ++i) {
+    // A uniform rotation (a normalized Gaussian quaternion), kept when within
+    // max_angle_rad of the identity.
+    Eigen::Quaterniond q;
+    do {
+      q = Eigen::Quaterniond(rng.Gaussian(), rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
+    } while (q.norm() < 1e-6 ||
+             2.0 * std::acos(std::min(1.0, std::abs(q.normalized().w()))) > max_angle_rad);
+    Eigen::Vector3d t;
+    for (int k = 0; k < 3; ++k) t(k) = rng.Uniform(lo(k), hi(k));
+    poses.emplace_back(q.normalized().toRotationMatrix(), t);
+  }
+  return poses;
 }
 
 }  // namespace axzb

@@ -28,6 +28,7 @@
 #include "axzb/core/problem.h"
 #include "axzb/core/random.h"
 #include "axzb/core/rigid3.h"
+#include "axzb/core/so3.h"
 #include "axzb/simulation/kinematics.h"
 
 namespace axzb {
@@ -73,6 +74,20 @@ struct Simulation {
 
 // Requires options.IsValid(); aborts otherwise (a programmer error).
 Simulation Simulate(const SimulationOptions& options);
+
+// The same for given flange poses instead of joint samples (other robots,
+// planned stations, random poses): B_i = base_from_flange[i] before noise,
+// A_i = Z B_i X^-1, then the noise of options (its robot, num_stations are
+// not used; joints stays empty). The noise streams are those of Simulate,
+// so the same seed and poses give the same noise.
+Simulation SimulateStations(const std::vector<Rigid3>& base_from_flange,
+                            const SimulationOptions& options);
+
+// `count` flange poses with rotations uniform on SO(3) (or, with
+// max_angle_rad < pi, within that angle of the identity) and translations
+// uniform in the box [lo, hi] (the data's unit), seeded.
+std::vector<Rigid3> RandomFlangePoses(int count, uint64_t seed, const Eigen::Vector3d& lo,
+                                      const Eigen::Vector3d& hi, double max_angle_rad = kPi);
 
 // A noisy copy of `pose` per the CONTRACT.md perturbation.
 Rigid3 Perturb(const Rigid3& pose, const NoiseLevel& sigma,

@@ -1,13 +1,14 @@
 #include "axzb/solvers/dornaika.h"
 
-#include <optional>
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include "axzb/core/so3.h"
-#include "axzb/core/validate.h"
-#include "axzb/solvers/zhuang.h"
+#include "axzb/numerics/translations.h"
+#include "axzb/solvers/internal/cores.h"
+#include "axzb/solvers/internal/input.h"
+#include "axzb/solvers/internal/quaternions.h"
 
 namespace axzb {
 
@@ -51,16 +52,24 @@ Eigen::Matrix3d RotationOf(const Eigen::Vector4d& wxyz) {
 
 }  // namespace
 
-CalibrationResult SolveDornaika(const Problem& problem, const DornaikaOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
+std::vector<SummaryField> DornaikaSummary::Fields() const {
+  return {{"largest_singular_value", largest_singular_value},
+          {"second_singular_value", second_singular_value}};
+}
+
+Solution<DornaikaSummary> SolveDornaika(const Problem& problem, const DornaikaOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kDornaika, problem, options,
+                                                     options.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::DornaikaCore(problem, options);
+}
+
+Solution<DornaikaSummary> internal::DornaikaCore(const Problem& problem,
+                                                 const DornaikaOptions& options) {
   const std::vector<PosePair>& pairs = problem.pairs;
-  Check check = CheckPairs(pairs, 3);
-  if (check.ok()) check = CheckObservable(pairs, options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check.status, check.message);
 
   // Step 1: C = sum_i Q(a_i)^T W(b_i); x, z its top singular vectors.
-  const PairQuaternions q = ConsistentQuaternions(pairs);
+  const internal::PairQuaternions q = internal::ConsistentQuaternions(pairs);
   const double n = static_cast<double>(pairs.size());
   Eigen::Matrix4d C = Eigen::Matrix4d::Zero();
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -68,9 +77,9 @@ CalibrationResult SolveDornaika(const Problem& problem, const DornaikaOptions& o
   }
   const Eigen::JacobiSVD<Eigen::Matrix4d> svd(C, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector4d& sigma = svd.singularValues();  // descending
-  CalibrationResult result;
-  result.info["largest_singular_value"] = sigma(0) / n;
-  result.info["second_singular_value"] = sigma(1) / n;
+  Solution<DornaikaSummary> result;
+  result.summary.largest_singular_value = sigma(0) / n;
+  result.summary.second_singular_value = sigma(1) / n;
   if (!(sigma(0) - sigma(1) >= options.gap_tolerance * sigma(0))) {
     return Failure(Status::kDegenerate,
                    "degenerate motion: the rotation equations do not determine R_X and "
@@ -81,14 +90,10 @@ CalibrationResult SolveDornaika(const Problem& problem, const DornaikaOptions& o
   result.Z.rotation = RotationOf(svd.matrixV().col(0));
 
   // Step 2: translations.
-  const std::optional<Translations> t = SolveTranslations(pairs, result.Z.rotation);
-  if (!t) {
-    return Failure(Status::kDegenerate,
-                   "degenerate motion: the relative rotations of A share one axis; "
-                   "the translations are not determined");
-  }
-  result.X.translation = t->t_X;
-  result.Z.translation = t->t_Z;
+  TranslationNormalEquations translations;
+  for (const PosePair& pair : pairs) translations.Add(pair);
+  const Check t = translations.SolveInto(&result.X, &result.Z);
+  if (!t.ok()) return Failure(t);
   result.status = Status::kOk;
   return result;
 }

@@ -23,11 +23,10 @@
 //     the largest singular value. They are unit quaternions, so R_X and R_Z
 //     are rotations to rounding: no SO(3) projection is needed.
 //  2. Translations by linear least squares given R_Z (equation (4) of
-//     SPEC.md): R_Ai t_X - t_Z = R_Z t_Bi - t_Ai (SolveTranslations in
-//     zhuang.h).
+//     SPEC.md; numerics/translations.h).
 // The signs of the b_i relative to the a_i must be consistent for C to be a
-// sum of like terms; they come from ConsistentQuaternions (zhuang.h), which
-// the paper does not discuss. Unlike `zhuang`, nothing is divided: rotation
+// sum of like terms; they are chosen from the data
+// (solvers/internal/quaternions.h), which the paper does not discuss. Unlike `zhuang`, nothing is divided: rotation
 // angles of pi in A_i, B_i, X or Z are fine.
 //
 // Minimum data: 3 pairs whose relative rotations are about at least two axes
@@ -39,9 +38,10 @@
 #define AXZB_SOLVERS_DORNAIKA_H_
 
 #include <string>
+#include <vector>
 
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 
 namespace axzb {
 
@@ -56,9 +56,15 @@ struct DornaikaOptions {
   bool IsValid(std::string* error) const;
 };
 
-// info keys: "largest_singular_value", "second_singular_value" of C / n
-// (1 and < 1 on exact data).
-CalibrationResult SolveDornaika(const Problem& problem, const DornaikaOptions& options = {});
+struct DornaikaSummary {
+  // The two largest singular values of C / n (1 and < 1 on exact data).
+  double largest_singular_value = 0.0;
+  double second_singular_value = 0.0;
+  std::vector<SummaryField> Fields() const;
+};
+
+Solution<DornaikaSummary> SolveDornaika(const Problem& problem,
+                                        const DornaikaOptions& options = {});
 
 }  // namespace axzb
 

@@ -2,10 +2,11 @@
 
 #include <cmath>
 
-#include <ceres/ceres.h>
 #include <Eigen/Geometry>
+#include <ceres/ceres.h>
 
-#include "axzb/core/validate.h"
+#include "axzb/solvers/internal/cores.h"
+#include "axzb/solvers/internal/input.h"
 
 namespace axzb {
 
@@ -23,6 +24,13 @@ bool DornaikaLmOptions::IsValid(std::string* error) const {
     return false;
   }
   return zhuang.IsValid(error) && dornaika.IsValid(error);
+}
+
+std::vector<SummaryField> DornaikaLmSummary::Fields() const {
+  return {{"initial_cost", initial_cost},
+          {"final_cost", final_cost},
+          {"iterations", static_cast<double>(iterations)},
+          {"translation_weight", translation_weight}};
 }
 
 double DornaikaLmCost(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
@@ -69,26 +77,37 @@ struct PairCost {
 
 }  // namespace
 
-CalibrationResult SolveDornaikaLm(const Problem& problem, const DornaikaLmOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
-  const std::vector<PosePair>& pairs = problem.pairs;
-  Check check = CheckPairs(pairs, 3);
-  if (check.ok()) check = CheckObservable(pairs, options.zhuang.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check.status, check.message);
+Solution<DornaikaLmSummary> SolveDornaikaLm(const Problem& problem,
+                                            const DornaikaLmOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kDornaikaLm, problem, options,
+                                                     options.zhuang.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::DornaikaLmCore(problem, options);
+}
 
-  CalibrationResult start = SolveZhuang(problem, options.zhuang);
-  if (start.status == Status::kDegenerate) {
+Solution<DornaikaLmSummary> internal::DornaikaLmCore(const Problem& problem,
+                                                     const DornaikaLmOptions& options) {
+  const std::vector<PosePair>& pairs = problem.pairs;
+  Rigid3 start_X, start_Z;
+  std::vector<std::string> warnings;
+  const Solution<ZhuangSummary> zhuang = ZhuangCore(problem, options.zhuang);
+  if (zhuang.ok()) {
+    start_X = zhuang.X;
+    start_Z = zhuang.Z;
+  } else if (zhuang.status == Status::kDegenerate) {
     // The data passed validation: this is zhuang's own singularity.
-    const std::string why = start.message;
-    start = SolveDornaika(problem, options.dornaika);
-    start.warnings.push_back("started from the dornaika closed form: zhuang failed (" + why + ")");
+    const Solution<DornaikaSummary> dornaika = DornaikaCore(problem, options.dornaika);
+    if (!dornaika.ok()) return Failure(dornaika.status, dornaika.message);
+    start_X = dornaika.X;
+    start_Z = dornaika.Z;
+    warnings.push_back("started from the dornaika closed form: zhuang failed (" + zhuang.message + ")");
+  } else {
+    return Failure(zhuang.status, zhuang.message);
   }
-  if (!start.ok()) return start;
 
   // Parameters: Eigen quaternions (x, y, z, w in memory) and translations.
-  Eigen::Quaterniond q_x(start.X.rotation), q_z(start.Z.rotation);
-  Eigen::Vector3d t_x = start.X.translation, t_z = start.Z.translation;
+  Eigen::Quaterniond q_x(start_X.rotation), q_z(start_Z.rotation);
+  Eigen::Vector3d t_x = start_X.translation, t_z = start_Z.translation;
   ceres::Problem lm;
   const double sqrt_weight = std::sqrt(options.translation_weight);
   for (const PosePair& pair : pairs) {
@@ -113,20 +132,23 @@ CalibrationResult SolveDornaikaLm(const Problem& problem, const DornaikaLmOption
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &lm, &summary);
 
-  CalibrationResult result = start;
-  result.info.clear();
-  const double initial_cost = DornaikaLmCost(pairs, start.X, start.Z, options.translation_weight);
-  result.info["initial_cost"] = initial_cost;
-  result.info["final_cost"] = initial_cost;
-  result.info["iterations"] = summary.num_successful_steps + summary.num_unsuccessful_steps;
-  result.info["translation_weight"] = options.translation_weight;
+  Solution<DornaikaLmSummary> result;
+  result.status = Status::kOk;
+  result.X = start_X;
+  result.Z = start_Z;
+  result.warnings = warnings;
+  const double initial_cost = DornaikaLmCost(pairs, start_X, start_Z, options.translation_weight);
+  result.summary.initial_cost = initial_cost;
+  result.summary.final_cost = initial_cost;
+  result.summary.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  result.summary.translation_weight = options.translation_weight;
   const Rigid3 X(q_x.normalized().toRotationMatrix(), t_x);
   const Rigid3 Z(q_z.normalized().toRotationMatrix(), t_z);
   const double final_cost = DornaikaLmCost(pairs, X, Z, options.translation_weight);
   if (final_cost < initial_cost) {
     result.X = X;
     result.Z = Z;
-    result.info["final_cost"] = final_cost;
+    result.summary.final_cost = final_cost;
   }
   if (summary.termination_type == ceres::NO_CONVERGENCE) {
     result.warnings.push_back("dornaika-lm: no convergence in " +

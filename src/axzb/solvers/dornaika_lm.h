@@ -24,10 +24,10 @@
 // depends on the length unit: the default lambda = 1, the paper's equal
 // weighting, makes translations dominate in mm and rotations in m. To get
 // the same answer in another unit, scale lambda by the square of the
-// conversion (mm -> m: lambda * 1e6). On the paper's simulation (10
-// stations, noise case 4, 100 seeds) the mean paper error is 0.58 for any
-// lambda from 1e-4 to 1 / mm^2, and 1.54 for 1e-6 / mm^2, which is the
-// default applied to the same data in metres.
+// conversion (mm -> m: lambda * 1e6). On data in mm the default is within
+// the broad range where the accuracy barely depends on lambda; the same
+// default on data in metres weighs translations a million times less and is
+// clearly worse (dornaika_lm_test.cc).
 //
 // Start: `zhuang`. When it fails on its own singularity (a rotation angle of
 // pi in some A_i or in Z) on otherwise valid data, the start is the
@@ -46,7 +46,7 @@
 #include "axzb/core/problem.h"
 #include "axzb/core/rigid3.h"
 #include "axzb/solvers/dornaika.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 #include "axzb/solvers/zhuang.h"
 
 namespace axzb {
@@ -63,6 +63,7 @@ struct DornaikaLmOptions {
   double function_tolerance = 1e-15;
   ZhuangOptions zhuang;      // the start
   DornaikaOptions dornaika;  // the start when zhuang hits its singularity
+  // zhuang.observability_tolerance_rad is passed to CheckObservable.
 
   bool IsValid(std::string* error) const;
 };
@@ -71,11 +72,16 @@ struct DornaikaLmOptions {
 double DornaikaLmCost(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
                       double translation_weight);
 
-// info keys: "initial_cost" and "final_cost" (f at the start and the
-// result), "iterations" (Levenberg-Marquardt steps tried),
-// "translation_weight" (lambda).
-CalibrationResult SolveDornaikaLm(const Problem& problem,
-                                  const DornaikaLmOptions& options = {});
+struct DornaikaLmSummary {
+  double initial_cost = 0.0;  // f of (D1) at the start
+  double final_cost = 0.0;    // and at the result
+  int iterations = 0;         // Levenberg-Marquardt steps tried
+  double translation_weight = 0.0;  // lambda
+  std::vector<SummaryField> Fields() const;
+};
+
+Solution<DornaikaLmSummary> SolveDornaikaLm(const Problem& problem,
+                                            const DornaikaLmOptions& options = {});
 
 }  // namespace axzb
 

@@ -17,15 +17,14 @@ using testing::TranslationError;
 TEST(DornaikaLm, NeverEndsAboveItsStartAndReportsBothCosts) {
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     const Simulation sim = PaperData(8, NoiseCase::kOnBoth, seed);
-    const CalibrationResult start = SolveZhuang(sim.problem);
-    const CalibrationResult r = SolveDornaikaLm(sim.problem);
+    const auto start = SolveZhuang(sim.problem);
+    const auto r = SolveDornaikaLm(sim.problem);
     ASSERT_TRUE(r.ok() && start.ok()) << r.message << start.message;
     const double initial = DornaikaLmCost(sim.problem.pairs, start.X, start.Z, 1.0);
     const double final_cost = DornaikaLmCost(sim.problem.pairs, r.X, r.Z, 1.0);
-    EXPECT_DOUBLE_EQ(r.info.at("initial_cost"), initial) << seed;
-    EXPECT_DOUBLE_EQ(r.info.at("final_cost"), final_cost) << seed;
-    EXPECT_LT(final_cost, initial) << seed;  // noisy data: LM improves
-    EXPECT_GT(r.info.at("iterations"), 0.0) << seed;
+    EXPECT_LT(final_cost, initial) << seed;  // noisy data: LM improves on zhuang
+    EXPECT_LT(r.summary.final_cost, r.summary.initial_cost) << seed;
+    EXPECT_GT(r.summary.iterations, 0.0) << seed;
     EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   }
 }
@@ -34,7 +33,7 @@ TEST(DornaikaLm, NeverEndsAboveItsStartAndReportsBothCosts) {
 // group, never lower the cost.
 TEST(DornaikaLm, ResultIsALocalMinimumOfItsCost) {
   const Simulation sim = PaperData(12, NoiseCase::kOnBoth, 5);
-  const CalibrationResult r = SolveDornaikaLm(sim.problem);
+  const auto r = SolveDornaikaLm(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
   const double f = DornaikaLmCost(sim.problem.pairs, r.X, r.Z, 1.0);
   Rng rng(99);
@@ -56,8 +55,8 @@ TEST(DornaikaLm, ImprovesOnZhuangOnAverage) {
   const int trials = 30;
   for (uint64_t seed = 1; seed <= trials; ++seed) {
     const Simulation sim = PaperData(10, NoiseCase::kOnBoth, seed);
-    const CalibrationResult r = SolveDornaikaLm(sim.problem);
-    const CalibrationResult z = SolveZhuang(sim.problem);
+    const auto r = SolveDornaikaLm(sim.problem);
+    const auto z = SolveZhuang(sim.problem);
     ASSERT_TRUE(r.ok() && z.ok()) << r.message << z.message;
     const TruthError e = CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true);
     EXPECT_LT(e.rot_err_x_deg, 1.0) << seed;
@@ -76,14 +75,14 @@ TEST(DornaikaLm, SameAnswerInMetresWhenLambdaIsScaled) {
   metres.pairs = ScaleTranslations(sim.problem.pairs, 1e-3);
   DornaikaLmOptions o;
   o.translation_weight = 1e6;
-  const CalibrationResult a = SolveDornaikaLm(sim.problem);
-  const CalibrationResult b = SolveDornaikaLm(metres, o);
+  const auto a = SolveDornaikaLm(sim.problem);
+  const auto b = SolveDornaikaLm(metres, o);
   ASSERT_TRUE(a.ok() && b.ok()) << a.message << b.message;
   EXPECT_LT(RotationErrorDeg(a.X, b.X), 1e-7);
   EXPECT_LT(RotationErrorDeg(a.Z, b.Z), 1e-7);
   EXPECT_LT((a.X.translation - 1e3 * b.X.translation).norm(), 1e-6);
   EXPECT_LT((a.Z.translation - 1e3 * b.Z.translation).norm(), 1e-6);
-  EXPECT_NEAR(b.info.at("final_cost"), a.info.at("final_cost"), 1e-9 * a.info.at("final_cost"));
+  EXPECT_NEAR(b.summary.final_cost, a.summary.final_cost, 1e-9 * a.summary.final_cost);
 }
 
 TEST(DornaikaLm, StartsFromDornaikaWhenZhuangHitsItsSingularity) {
@@ -91,7 +90,7 @@ TEST(DornaikaLm, StartsFromDornaikaWhenZhuangHitsItsSingularity) {
   const Rigid3 A(ExpSO3(kPi * Eigen::Vector3d(0.3, -0.5, 0.8).normalized()),
                  Eigen::Vector3d(120.0, -40.0, 700.0));
   sim.problem.pairs[4] = {A, sim.Z_true.Inverse() * A * sim.X_true};
-  const CalibrationResult r = SolveDornaikaLm(sim.problem);
+  const auto r = SolveDornaikaLm(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("dornaika closed form"), std::string::npos) << r.warnings[0];
@@ -104,11 +103,11 @@ TEST(DornaikaLm, WarnsWhenOutOfIterations) {
   const Simulation sim = PaperData(10, NoiseCase::kOnBoth, 3);
   DornaikaLmOptions o;
   o.max_iterations = 1;
-  const CalibrationResult r = SolveDornaikaLm(sim.problem, o);
+  const auto r = SolveDornaikaLm(sim.problem, o);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("no convergence"), std::string::npos) << r.warnings[0];
-  EXPECT_LE(r.info.at("final_cost"), r.info.at("initial_cost"));
+  EXPECT_LE(r.summary.final_cost, r.summary.initial_cost);
 }
 
 TEST(DornaikaLm, RejectsInvalidOptions) {
@@ -121,7 +120,7 @@ TEST(DornaikaLm, RejectsInvalidOptions) {
   EXPECT_EQ(SolveDornaikaLm(sim.problem, o).status, Status::kInvalidOptions);
   o = DornaikaLmOptions{};
   o.zhuang.angle_pi_tolerance_rad = -1.0;
-  const CalibrationResult r = SolveDornaikaLm(sim.problem, o);
+  const auto r = SolveDornaikaLm(sim.problem, o);
   EXPECT_EQ(r.status, Status::kInvalidOptions);
   EXPECT_NE(r.message.find("zhuang"), std::string::npos) << r.message;
 }

@@ -21,7 +21,7 @@ TEST(Dornaika, ExactWithAnARotationOfAngleExactlyPi) {
                  Eigen::Vector3d(120.0, -40.0, 700.0));
   sim.problem.pairs[4] = {A, sim.Z_true.Inverse() * A * sim.X_true};
   ASSERT_EQ(SolveZhuang(sim.problem).status, Status::kDegenerate);
-  const CalibrationResult r = SolveDornaika(sim.problem);
+  const auto r = SolveDornaika(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-9);
   EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-9);
@@ -30,13 +30,13 @@ TEST(Dornaika, ExactWithAnARotationOfAngleExactlyPi) {
 }
 
 TEST(Dornaika, SingularValuesShowTheFitOfTheRotations) {
-  const CalibrationResult exact = SolveDornaika(PaperData(10, NoiseCase::kNone).problem);
+  const auto exact = SolveDornaika(PaperData(10, NoiseCase::kNone).problem);
   ASSERT_TRUE(exact.ok()) << exact.message;
-  EXPECT_NEAR(exact.info.at("largest_singular_value"), 1.0, 1e-12);
-  EXPECT_LT(exact.info.at("second_singular_value"), 0.99);
-  const CalibrationResult noisy = SolveDornaika(PaperData(10, NoiseCase::kOnBoth).problem);
+  EXPECT_NEAR(exact.summary.largest_singular_value, 1.0, 1e-12);
+  EXPECT_LT(exact.summary.second_singular_value, 0.99);
+  const auto noisy = SolveDornaika(PaperData(10, NoiseCase::kOnBoth).problem);
   ASSERT_TRUE(noisy.ok()) << noisy.message;
-  EXPECT_LT(noisy.info.at("largest_singular_value"), 1.0 - 1e-7);
+  EXPECT_LT(noisy.summary.largest_singular_value, 1.0 - 1e-7);
 }
 
 // Rotations about two axes that are almost the same pass CheckObservable's
@@ -52,7 +52,7 @@ TEST(Dornaika, ReportsAnUnseparatedSingularValueAsDegenerate) {
   ASSERT_EQ(CheckObservable(p.pairs).status, Status::kDegenerate);
   DornaikaOptions o;
   o.observability_tolerance_rad = 0.0;
-  const CalibrationResult r = SolveDornaika(p, o);
+  const auto r = SolveDornaika(p, o);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
   EXPECT_NE(r.message.find("singular values"), std::string::npos) << r.message;
   o.gap_tolerance = 1.0;
@@ -66,9 +66,9 @@ TEST(Dornaika, NoisyAccuracyIsSane) {
   const int trials = 30;
   for (uint64_t seed = 1; seed <= trials; ++seed) {
     const Simulation sim = PaperData(10, NoiseCase::kOnBoth, seed);
-    const CalibrationResult d = SolveDornaika(sim.problem);
-    const CalibrationResult k = SolveKronecker(sim.problem);
-    const CalibrationResult z = SolveZhuang(sim.problem);
+    const auto d = SolveDornaika(sim.problem);
+    const auto k = SolveKronecker(sim.problem);
+    const auto z = SolveZhuang(sim.problem);
     ASSERT_TRUE(d.ok() && k.ok() && z.ok()) << d.message << k.message << z.message;
     const TruthError e = CompareToTruth(d.X, d.Z, sim.X_true, sim.Z_true);
     EXPECT_LT(e.rot_err_x_deg, 1.0) << seed;

@@ -7,7 +7,10 @@
 #include <Eigen/Eigenvalues>
 
 #include "axzb/core/so3.h"
-#include "axzb/core/validate.h"
+#include "axzb/model/noise.h"
+#include "axzb/numerics/vec.h"
+#include "axzb/solvers/internal/cores.h"
+#include "axzb/solvers/internal/input.h"
 #include "axzb/solvers/internal/kronecker_system.h"
 
 namespace axzb {
@@ -28,6 +31,13 @@ bool KroneckerOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::vector<SummaryField> KroneckerSummary::Fields() const {
+  return {{"length_scale", length_scale},
+          {"smallest_singular_value", smallest_singular_value},
+          {"second_singular_value", second_singular_value},
+          {"homogeneous_weight", homogeneous_weight}};
+}
+
 namespace {
 
 using Matrix25 = Eigen::Matrix<double, kKronCols, kKronCols>;
@@ -35,23 +45,15 @@ using Vector25 = Eigen::Matrix<double, kKronCols, 1>;
 
 constexpr int kMaxBalanceRounds = 4;
 
-Eigen::Matrix3d Unvec(const Vector25& y, int start) {
-  Eigen::Matrix3d M;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) M(r, c) = y(start + 3 * r + c);
-  }
-  return M;
-}
-
 // Steps 2-4 with translations divided by `length`, in the units of the
 // accumulation; returns X, Z in those units. A `rough` solve (only to size
 // |t_X| for the balance of a given noise model) skips the eigenvalues and
 // the rank test: inverse iteration on M + eps I, M positive semidefinite,
 // converges as (lambda_1 / lambda_2)^k, far below the 2% that |t_X| needs.
-CalibrationResult SolveBalanced(const KroneckerNormalEquations& normal,
-                                const Matrix25& rot_rows, const Matrix25& trans_rows,
-                                double length, const KroneckerOptions& options,
-                                bool rough = false) {
+Solution<KroneckerSummary> SolveBalanced(const KroneckerNormalEquations& normal,
+                                         const Matrix25& rot_rows, const Matrix25& trans_rows,
+                                         double length, const KroneckerOptions& options,
+                                         bool rough = false) {
   // Dividing translations by `length` scales the translation rows by
   // f = 1 / length and the translation unknowns by 1 / f:
   // D_L = diag(I, f I) D diag(1, I, I / f).
@@ -79,11 +81,11 @@ CalibrationResult SolveBalanced(const KroneckerNormalEquations& normal,
     if (change < 1e-15) break;
   }
 
-  CalibrationResult result;
-  result.info["length_scale"] = length;
-  result.info["smallest_singular_value"] = std::sqrt(std::max(0.0, lambda(0)));
-  result.info["second_singular_value"] = std::sqrt(std::max(0.0, lambda(1)));
-  result.info["homogeneous_weight"] = std::abs(v(kKronColB));
+  Solution<KroneckerSummary> result;
+  result.summary.length_scale = length;
+  result.summary.smallest_singular_value = std::sqrt(std::max(0.0, lambda(0)));
+  result.summary.second_singular_value = std::sqrt(std::max(0.0, lambda(1)));
+  result.summary.homogeneous_weight = std::abs(v(kKronColB));
   if (!rough && lambda(1) < options.rank_tolerance * lambda(kKronCols - 1)) {
     return Failure(Status::kDegenerate,
                    "degenerate motion: the linear system of equation (10) is "
@@ -95,17 +97,11 @@ CalibrationResult SolveBalanced(const KroneckerNormalEquations& normal,
                    "translations are not determined");
   }
   const Vector25 y = v / v(kKronColB);
-  result.X.rotation = ProjectToSO3(Unvec(y, kKronColRx));
-  result.Z.rotation = ProjectToSO3(Unvec(y, kKronColRz));
+  result.X.rotation = ProjectToSO3(RowMajorUnvec(y.segment<9>(kKronColRx)));
+  result.Z.rotation = ProjectToSO3(RowMajorUnvec(y.segment<9>(kKronColRz)));
   if (options.resolve_translations) {
-    Eigen::Matrix<double, 6, 1> t;
-    if (!normal.SolveTranslations(result.Z.rotation, &t)) {
-      return Failure(Status::kDegenerate,
-                     "degenerate motion: all rotations of A are equal; the "
-                     "translations are not determined");
-    }
-    result.X.translation = t.head<3>();
-    result.Z.translation = t.tail<3>();
+    const Check t = normal.translations().SolveInto(&result.X, &result.Z);
+    if (!t.ok()) return Failure(t);
   } else {
     result.X.translation = y.segment<3>(kKronColTx) / f;
     result.Z.translation = y.segment<3>(kKronColTz) / f;
@@ -114,32 +110,18 @@ CalibrationResult SolveBalanced(const KroneckerNormalEquations& normal,
   return result;
 }
 
-// y = [1; vec R_X; vec R_Z; t_X; t_Z] of a solution.
-Vector25 Stack(const CalibrationResult& r) {
-  Vector25 u;
-  u(kKronColB) = 1.0;
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      u(kKronColRx + 3 * i + k) = r.X.rotation(i, k);
-      u(kKronColRz + 3 * i + k) = r.Z.rotation(i, k);
-    }
-  }
-  u.segment<3>(kKronColTx) = r.X.translation;
-  u.segment<3>(kKronColTz) = r.Z.translation;
-  return u;
-}
-
 }  // namespace
 
-CalibrationResult SolveKronecker(const Problem& problem, const KroneckerOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
-  const std::vector<PosePair>& pairs = problem.pairs;
-  Check check = CheckPairs(pairs, 3);
-  if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
-  if (check.ok()) check = CheckObservable(pairs, options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check.status, check.message);
+Solution<KroneckerSummary> SolveKronecker(const Problem& problem, const KroneckerOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kKronecker, problem, options,
+                                                     options.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::KroneckerCore(problem, options);
+}
 
+Solution<KroneckerSummary> internal::KroneckerCore(const Problem& problem,
+                                                   const KroneckerOptions& options) {
+  const std::vector<PosePair>& pairs = problem.pairs;
   // One pass over the data, in units of the characteristic length L0 so that
   // the sums are well scaled.
   const double L0 = CharacteristicLength(pairs);
@@ -152,13 +134,14 @@ CalibrationResult SolveKronecker(const Problem& problem, const KroneckerOptions&
   }
   const Matrix25 rot_rows = normal.RotationRows();
   const Matrix25 trans_rows = normal.TranslationRows();
+  const std::optional<NoiseModel> noise = GivenNoise(problem);
 
   const double first_length = options.balance == KroneckerBalance::kNone ? 1.0 / L0 : 1.0;
   // With a noise model the first solve only sizes |t_X| for step 1, and the
   // balanced solve follows: a rough one (SolveBalanced), redone in full if it
-  // fails or if no balanced solve follows after all (a zero model).
-  bool rough = options.balance == KroneckerBalance::kNoiseRatio && problem.noise.has_value();
-  CalibrationResult result =
+  // fails or if no balanced solve follows after all.
+  bool rough = options.balance == KroneckerBalance::kNoiseRatio && noise.has_value();
+  Solution<KroneckerSummary> result =
       SolveBalanced(normal, rot_rows, trans_rows, first_length, options, rough);
   if (rough && !result.ok()) {
     rough = false;
@@ -171,37 +154,32 @@ CalibrationResult SolveKronecker(const Problem& problem, const KroneckerOptions&
     // only. A few rounds suffice: L moves by less than 2 % after two or three.
     double length = 1.0;
     for (int round = 0; round < kMaxBalanceRounds; ++round) {
-      double s_r2 = 0.0, s_t2 = 0.0;
-      if (problem.noise) {
-        const NoiseModel& nm = *problem.noise;
-        const double ra2 = nm.A.rotation_rad * nm.A.rotation_rad;
-        s_r2 = 2.0 / 3.0 * (ra2 + nm.B.rotation_rad * nm.B.rotation_rad);
-        s_t2 = (nm.A.translation * nm.A.translation + nm.B.translation * nm.B.translation) /
-                   (L0 * L0) +
-               2.0 / 3.0 * ra2 * result.X.translation.squaredNorm();
+      RowNoise row;
+      if (noise) {
+        NoiseModel internal_units = *noise;  // translations in units of L0
+        internal_units.A.translation /= L0;
+        internal_units.B.translation /= L0;
+        row = RowNoiseOf(internal_units, result.X.translation.norm());
       } else {
-        const Vector25 u = Stack(result);
-        const double n = static_cast<double>(pairs.size());
-        s_r2 = std::max(0.0, u.dot(rot_rows * u)) / (9.0 * n);
-        s_t2 = std::max(0.0, u.dot(trans_rows * u)) / (3.0 * n);
+        row = RowNoiseAt(rot_rows, trans_rows, normal.num_pairs(), result.X, result.Z);
       }
-      // Exact data (or a model saying so) keep L0; extreme ratios are capped.
-      if (!(s_r2 > 1e-24 && s_t2 > 1e-24)) break;
-      const double next = std::clamp(std::sqrt(s_t2 / s_r2), 1e-4, 1e4);
-      if (round > 0 && std::abs(next / length - 1.0) < 0.02) break;
-      length = next;
-      CalibrationResult balanced = SolveBalanced(normal, rot_rows, trans_rows, length, options);
+      const std::optional<double> next = BalanceLength(row, 1.0);
+      if (!next) break;  // exact data (or a model saying so) keep L0
+      if (round > 0 && std::abs(*next / length - 1.0) < 0.02) break;
+      length = *next;
+      Solution<KroneckerSummary> balanced =
+          SolveBalanced(normal, rot_rows, trans_rows, length, options);
       if (!balanced.ok()) return balanced;
       result = balanced;
       rough = false;
-      if (problem.noise) break;  // |t_X| from the first solve is enough
+      if (noise) break;  // |t_X| from the first solve is enough
     }
   }
   if (rough) result = SolveBalanced(normal, rot_rows, trans_rows, first_length, options);
   if (!result.ok()) return result;
   result.X.translation *= L0;
   result.Z.translation *= L0;
-  result.info["length_scale"] *= L0;
+  result.summary.length_scale *= L0;
   return result;
 }
 

@@ -16,12 +16,12 @@
 //       s_t^2 = st_A^2 + st_B^2 + 2/3 sr_A^2 |t_X|^2
 //     (sr rotation, st translation deviations; |t_X| from a first, rough
 //     solve: inverse iteration without the eigenvalues, which |t_X| to 2%
-//     does not need);
-//     without one, s_t and s_r are the RMS residuals of the rows after a first
-//     solve. The first solve uses the characteristic length of the data
-//     (problem.h). On the paper's simulation L ~ 100 mm, where the data scale
-//     is ~700 mm and the printed algorithm in mm amounts to L = 1 mm; the
-//     balanced TLS is clearly more accurate than either at small n.
+//     does not need; RowNoiseOf, model/noise.h);
+//     without a model (GivenNoise, model/noise.h), s_t and s_r are the RMS
+//     residuals of the rows after a first solve (RowNoiseAt,
+//     kronecker_system.h), iterated to a fixed point. L is clamped as
+//     BalanceLength says. The first solve uses the characteristic length of
+//     the data (problem.h).
 //  2. TLS (11) on the balanced system, through the 25 x 25 normal matrix
 //     D^T D accumulated once from the Kronecker structure, rotation and
 //     translation rows apart (O(n) time, O(1) memory; kronecker_system.h),
@@ -43,8 +43,10 @@
 
 #include <string>
 
+#include <vector>
+
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 
 namespace axzb {
 
@@ -70,11 +72,17 @@ struct KroneckerOptions {
   bool IsValid(std::string* error) const;
 };
 
-// info keys: "length_scale" (the L used), "smallest_singular_value" and
-// "second_singular_value" of the balanced D / sqrt(n), "homogeneous_weight"
-// (|v[0]|).
-CalibrationResult SolveKronecker(const Problem& problem,
-                                 const KroneckerOptions& options = {});
+struct KroneckerSummary {
+  double length_scale = 0.0;  // the balance length L used, data unit
+  // The smallest two singular values of the balanced D / sqrt(n).
+  double smallest_singular_value = 0.0;
+  double second_singular_value = 0.0;
+  double homogeneous_weight = 0.0;  // |v[0]| of (11)
+  std::vector<SummaryField> Fields() const;
+};
+
+Solution<KroneckerSummary> SolveKronecker(const Problem& problem,
+                                          const KroneckerOptions& options = {});
 
 }  // namespace axzb
 

@@ -7,15 +7,42 @@
 #include <Eigen/SVD>
 
 #include "axzb/core/so3.h"
-#include "axzb/core/validate.h"
+#include "axzb/numerics/vec.h"
+#include "axzb/solvers/internal/cores.h"
+#include "axzb/solvers/internal/input.h"
 #include "axzb/solvers/internal/kronecker_system.h"
 
 namespace axzb {
 
-CalibrationResult SolveKroneckerPaper(const std::vector<PosePair>& pairs) {
-  Check check = CheckPairs(pairs, 3);
-  if (check.ok()) check = CheckObservable(pairs);
-  if (!check.ok()) return Failure(check.status, check.message);
+bool KroneckerPaperOptions::IsValid(std::string* error) const {
+  if (!(min_homogeneous_weight >= 0.0 && min_homogeneous_weight < 1.0)) {
+    *error = "kronecker-paper: min_homogeneous_weight must be in [0, 1)";
+    return false;
+  }
+  if (!(observability_tolerance_rad >= 0.0)) {
+    *error = "kronecker-paper: observability_tolerance_rad must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+std::vector<SummaryField> KroneckerPaperSummary::Fields() const {
+  return {{"smallest_singular_value", smallest_singular_value},
+          {"second_singular_value", second_singular_value},
+          {"homogeneous_weight", homogeneous_weight}};
+}
+
+Solution<KroneckerPaperSummary> SolveKroneckerPaper(const Problem& problem,
+                                                    const KroneckerPaperOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kKroneckerPaper, problem, options,
+                                                     options.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::KroneckerPaperCore(problem, options);
+}
+
+Solution<KroneckerPaperSummary> internal::KroneckerPaperCore(const Problem& problem,
+                                                             const KroneckerPaperOptions& options) {
+  const std::vector<PosePair>& pairs = problem.pairs;
 
   // Equations (10) and (11), through D = Q R (header): the triangular factor
   // of the pairs so far is stacked on the next block of pairs' rows and
@@ -37,25 +64,18 @@ CalibrationResult SolveKroneckerPaper(const std::vector<PosePair>& pairs) {
   const Eigen::JacobiSVD<Kron> svd(R, Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();  // descending
   const Eigen::VectorXd v = svd.matrixV().col(kKronCols - 1);
-  CalibrationResult result;
-  result.info["smallest_singular_value"] = sigma(kKronCols - 1);
-  result.info["second_singular_value"] = sigma(kKronCols - 2);
-  result.info["homogeneous_weight"] = std::abs(v(kKronColB));
-  if (std::abs(v(kKronColB)) < 1e-9) {
+  Solution<KroneckerPaperSummary> result;
+  result.summary.smallest_singular_value = sigma(kKronCols - 1);
+  result.summary.second_singular_value = sigma(kKronCols - 2);
+  result.summary.homogeneous_weight = std::abs(v(kKronColB));
+  if (std::abs(v(kKronColB)) < options.min_homogeneous_weight) {
     return Failure(Status::kDegenerate,
                    "degenerate data: total least squares gives v[0] ~ 0, so the "
                    "translations are not determined");
   }
   const Eigen::VectorXd y = v / v(kKronColB);
-  Eigen::Matrix3d rx, rz;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      rx(r, c) = y(kKronColRx + 3 * r + c);
-      rz(r, c) = y(kKronColRz + 3 * r + c);
-    }
-  }
-  result.X = Rigid3(ProjectToSO3(rx), y.segment<3>(kKronColTx));
-  result.Z = Rigid3(ProjectToSO3(rz), y.segment<3>(kKronColTz));
+  result.X = Rigid3(ProjectToSO3(RowMajorUnvec(y.segment<9>(kKronColRx))), y.segment<3>(kKronColTx));
+  result.Z = Rigid3(ProjectToSO3(RowMajorUnvec(y.segment<9>(kKronColRz))), y.segment<3>(kKronColTz));
   result.status = Status::kOk;
   return result;
 }

@@ -13,9 +13,7 @@
 // singular vectors. R is built by Householder QR over blocks of 32 pairs,
 // each block's rows stacked under the R of the blocks before (a
 // tall-skinny QR, as stable as one QR of D): O(n) time, O(1) working memory,
-// and no 12n x 25 matrix, whose SVD (Eigen's BDCSVD) grew from 0.6 ms at
-// n = 100 to 22 ms at n = 1000 and 333 ms at n = 10000 on this machine. Q
-// is never formed.
+// no 12n x 25 matrix; Q is never formed.
 //
 // Depends on the length unit: the TLS weighs translation rows (in the user's
 // unit) against rotation rows (O(1)), so the same data in mm and in m give
@@ -23,20 +21,40 @@
 // On noise-free data both are exact.
 //
 // Needs n >= 3 pairs with relative rotations about two axes or more;
-// degenerate data (CheckObservable, v[0] ~ 0) is reported, not solved.
+// degenerate data (CheckObservable, |v[0]| < min_homogeneous_weight) is
+// reported, not solved.
 #ifndef AXZB_SOLVERS_KRONECKER_PAPER_H_
 #define AXZB_SOLVERS_KRONECKER_PAPER_H_
 
+#include <string>
 #include <vector>
 
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 
 namespace axzb {
 
-// info keys: "smallest_singular_value", "second_singular_value" (of D),
-// "homogeneous_weight" (|v[0]|).
-CalibrationResult SolveKroneckerPaper(const std::vector<PosePair>& pairs);
+struct KroneckerPaperOptions {
+  // Degenerate when |v[0]| < this (v has unit norm): y = v / v[0] is
+  // undefined, the translations carry no scale.
+  double min_homogeneous_weight = 1e-9;
+  // Passed to CheckObservable (validate.h).
+  double observability_tolerance_rad = 1e-7;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct KroneckerPaperSummary {
+  // The smallest two singular values of D.
+  double smallest_singular_value = 0.0;
+  double second_singular_value = 0.0;
+  double homogeneous_weight = 0.0;  // |v[0]| of (11)
+  std::vector<SummaryField> Fields() const;
+};
+
+// The noise model, if any, is not used (the paper has none).
+Solution<KroneckerPaperSummary> SolveKroneckerPaper(const Problem& problem,
+                                                    const KroneckerPaperOptions& options = {});
 
 }  // namespace axzb
 

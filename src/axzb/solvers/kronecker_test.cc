@@ -46,7 +46,7 @@ TEST(KroneckerSystem, ExactDataSatisfiesEquation10) {
 TEST(Kronecker, FullDoublePrecisionOnExactData) {
   for (int n : {3, 10, 1000}) {
     const Simulation sim = PaperData(n, NoiseCase::kNone, 21);
-    const CalibrationResult r = SolveKronecker(sim.problem);
+    const auto r = SolveKronecker(sim.problem);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-11) << n;
     EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-11) << n;
@@ -63,8 +63,8 @@ TEST(Kronecker, WithoutImprovementsMatchesThePrintedAlgorithm) {
   KroneckerOptions o;
   o.balance = KroneckerBalance::kNone;
   o.resolve_translations = false;
-  const CalibrationResult a = SolveKronecker(sim.problem, o);
-  const CalibrationResult b = SolveKroneckerPaper(sim.problem.pairs);
+  const auto a = SolveKronecker(sim.problem, o);
+  const auto b = SolveKroneckerPaper(sim.problem);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_LT(RotationErrorDeg(a.X, b.X), 1e-7);
   EXPECT_LT(RotationErrorDeg(a.Z, b.Z), 1e-7);
@@ -83,13 +83,13 @@ TEST(Kronecker, BalancingBeatsPrintedAndDataScaleWeighting) {
     const Simulation sim = PaperData(5, NoiseCase::kOnBoth, seed);
     Problem no_model = sim.problem;
     no_model.noise.reset();
-    const auto error = [&](const CalibrationResult& r) {
+    const auto error = [&](const auto& r) {
       EXPECT_TRUE(r.ok()) << r.message;
       return CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true).paper_error;
     };
     with_model += error(SolveKronecker(sim.problem));
     estimated += error(SolveKronecker(no_model));
-    printed += error(SolveKroneckerPaper(sim.problem.pairs));
+    printed += error(SolveKroneckerPaper(sim.problem));
     data_scale += error(SolveKronecker(sim.problem, by_data));
   }
   EXPECT_LT(with_model, 0.7 * printed);
@@ -102,8 +102,8 @@ TEST(Kronecker, EstimatedBalanceIsCloseToTheModelsOne) {
   const Simulation sim = PaperData(30, NoiseCase::kOnBoth, 8);
   Problem no_model = sim.problem;
   no_model.noise.reset();
-  const double from_model = SolveKronecker(sim.problem).info.at("length_scale");
-  const double estimated = SolveKronecker(no_model).info.at("length_scale");
+  const double from_model = SolveKronecker(sim.problem).summary.length_scale;
+  const double estimated = SolveKronecker(no_model).summary.length_scale;
   EXPECT_GT(from_model, 50.0);   // ~ sigma_t / sigma_r ~ 100 mm here
   EXPECT_LT(from_model, 200.0);
   EXPECT_NEAR(estimated / from_model, 1.0, 0.5);
@@ -111,12 +111,12 @@ TEST(Kronecker, EstimatedBalanceIsCloseToTheModelsOne) {
 
 TEST(Kronecker, ReportsItsDiagnostics) {
   const Simulation sim = PaperData(10, NoiseCase::kOnA);
-  const CalibrationResult r = SolveKronecker(sim.problem);
+  const auto r = SolveKronecker(sim.problem);
   ASSERT_TRUE(r.ok());
-  EXPECT_GT(r.info.at("length_scale"), 10.0);
-  EXPECT_LT(r.info.at("length_scale"), CharacteristicLength(sim.problem.pairs));
-  EXPECT_GT(r.info.at("second_singular_value"), r.info.at("smallest_singular_value"));
-  EXPECT_GT(r.info.at("homogeneous_weight"), 0.0);
+  EXPECT_GT(r.summary.length_scale, 10.0);
+  EXPECT_LT(r.summary.length_scale, CharacteristicLength(sim.problem.pairs));
+  EXPECT_GT(r.summary.second_singular_value, r.summary.smallest_singular_value);
+  EXPECT_GT(r.summary.homogeneous_weight, 0.0);
 }
 
 // A zero noise model gives no balance, so no balanced solve follows the
@@ -125,9 +125,9 @@ TEST(Kronecker, ReportsItsDiagnostics) {
 TEST(Kronecker, ZeroNoiseModelStillGivesAFullSolve) {
   const Simulation sim = PaperData(10, NoiseCase::kNone);
   ASSERT_TRUE(sim.problem.noise.has_value());
-  const CalibrationResult r = SolveKronecker(sim.problem);
+  const auto r = SolveKronecker(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
-  EXPECT_GT(r.info.at("second_singular_value"), 1e-3);
+  EXPECT_GT(r.summary.second_singular_value, 1e-3);
   EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-9);
   EXPECT_LT(TranslationError(r.Z, sim.Z_true), 1e-9 * sim.Z_true.translation.norm());
 }
@@ -136,7 +136,7 @@ TEST(Kronecker, SmallHomogeneousWeightIsAnError) {
   const Simulation sim = PaperData(10, NoiseCase::kOnA);
   KroneckerOptions o;
   o.min_homogeneous_weight = 0.999;  // no real solution has |v[0]| this large
-  const CalibrationResult r = SolveKronecker(sim.problem, o);
+  const auto r = SolveKronecker(sim.problem, o);
   EXPECT_EQ(r.status, Status::kDegenerate);
   EXPECT_NE(r.message.find("v[0]"), std::string::npos);
 }
@@ -145,7 +145,7 @@ TEST(Kronecker, RankDeficiencyIsAnError) {
   const Simulation sim = PaperData(10, NoiseCase::kOnA);
   KroneckerOptions o;
   o.rank_tolerance = 0.5;  // declares every system rank-deficient
-  const CalibrationResult r = SolveKronecker(sim.problem, o);
+  const auto r = SolveKronecker(sim.problem, o);
   EXPECT_EQ(r.status, Status::kDegenerate);
   EXPECT_NE(r.message.find("rank-deficient"), std::string::npos);
 }
@@ -155,7 +155,7 @@ TEST(Kronecker, InvalidOptions) {
   o.rank_tolerance = -1;
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
-  const CalibrationResult r = SolveKronecker(PaperData(5, NoiseCase::kNone).problem, o);
+  const auto r = SolveKronecker(PaperData(5, NoiseCase::kNone).problem, o);
   EXPECT_EQ(r.status, Status::kInvalidOptions);
   EXPECT_NE(r.message.find("rank_tolerance"), std::string::npos);
 }

@@ -1,13 +1,14 @@
 #include "axzb/solvers/li.h"
 
-#include <cfloat>
 #include <cmath>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
-#include "axzb/core/so3.h"
-#include "axzb/core/validate.h"
+#include "axzb/numerics/orthonormalize.h"
+#include "axzb/numerics/vec.h"
+#include "axzb/solvers/internal/cores.h"
+#include "axzb/solvers/internal/input.h"
 #include "axzb/solvers/internal/kronecker_system.h"
 
 namespace axzb {
@@ -35,25 +36,7 @@ using Matrix24 = Eigen::Matrix<double, kUnknowns, kUnknowns>;
 using Vector24 = Eigen::Matrix<double, kUnknowns, 1>;
 
 // The 3 x 3 block of y whose row-major vec starts at D's column `col`.
-Eigen::Matrix3d Unvec(const Vector24& y, int col) {
-  Eigen::Matrix3d M;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) M(r, c) = y(col - 1 + 3 * r + c);
-  }
-  return M;
-}
-
-// Step 2: sign(det M) M projected onto SO(3).
-StatusOr<Eigen::Matrix3d> Orthonormalize(const Eigen::Matrix3d& M) {
-  const double det = M.determinant();
-  if (!(std::abs(det) >= FLT_EPSILON)) {
-    return {Check::Fail(Status::kDegenerate,
-                        "degenerate data: a rotation block of Li's least-squares solution "
-                        "has determinant ~ 0; X and Z are not determined"),
-            {}};
-  }
-  return {Check::Ok(), ProjectToSO3(std::copysign(1.0, det) * M)};
-}
+Eigen::Matrix3d Unvec(const Vector24& y, int col) { return RowMajorUnvec(y.segment<9>(col - 1)); }
 
 // C^T (b - C y) of equation (10), from its Kronecker structure: with
 // E = R_A M_X - M_Z R_B and the translation residual
@@ -77,12 +60,8 @@ Vector24 NormalResidual(const std::vector<PosePair>& pairs, const Vector24& y) {
     g_tZ += r;
   }
   Vector24 g;
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      g(kKronColRx - 1 + 3 * i + k) = g_MX(i, k);
-      g(kKronColRz - 1 + 3 * i + k) = g_MZ(i, k);
-    }
-  }
+  g.segment<9>(kKronColRx - 1) = RowMajorVec(g_MX);
+  g.segment<9>(kKronColRz - 1) = RowMajorVec(g_MZ);
   g.segment<3>(kKronColTx - 1) = g_tX;
   g.segment<3>(kKronColTz - 1) = g_tZ;
   return g;
@@ -90,13 +69,21 @@ Vector24 NormalResidual(const std::vector<PosePair>& pairs, const Vector24& y) {
 
 }  // namespace
 
-CalibrationResult SolveLi(const Problem& problem, const LiOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
+std::vector<SummaryField> LiSummary::Fields() const {
+  return {{"pivot_ratio", pivot_ratio},
+          {"rotation_scale_x", rotation_scale_x},
+          {"rotation_scale_z", rotation_scale_z}};
+}
+
+Solution<LiSummary> SolveLi(const Problem& problem, const LiOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kLi, problem, options,
+                                                     options.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::LiCore(problem, options);
+}
+
+Solution<LiSummary> internal::LiCore(const Problem& problem, const LiOptions& options) {
   const std::vector<PosePair>& pairs = problem.pairs;
-  Check check = CheckPairs(pairs, 3);
-  if (check.ok()) check = CheckObservable(pairs, options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check.status, check.message);
 
   KroneckerNormalEquations normal;
   for (const PosePair& pair : pairs) normal.Add(pair);
@@ -108,8 +95,8 @@ CalibrationResult SolveLi(const Problem& problem, const LiOptions& options) {
   const Vector24 scale = CtC.diagonal().cwiseSqrt().cwiseInverse();
   const Eigen::LDLT<Matrix24> ldlt(scale.asDiagonal() * CtC * scale.asDiagonal());
   const Vector24 pivots = ldlt.vectorD().cwiseAbs();
-  CalibrationResult result;
-  result.info["pivot_ratio"] = pivots.minCoeff() / pivots.maxCoeff();
+  Solution<LiSummary> result;
+  result.summary.pivot_ratio = pivots.minCoeff() / pivots.maxCoeff();
   if (ldlt.info() != Eigen::Success ||
       !(pivots.minCoeff() > options.rank_tolerance * pivots.maxCoeff())) {
     return Failure(Status::kDegenerate,
@@ -124,12 +111,12 @@ CalibrationResult SolveLi(const Problem& problem, const LiOptions& options) {
 
   // Step 2.
   const Eigen::Matrix3d M_X = Unvec(y, kKronColRx), M_Z = Unvec(y, kKronColRz);
-  result.info["rotation_scale_x"] = std::cbrt(std::abs(M_X.determinant()));
-  result.info["rotation_scale_z"] = std::cbrt(std::abs(M_Z.determinant()));
-  const StatusOr<Eigen::Matrix3d> R_X = Orthonormalize(M_X);
-  if (!R_X.ok()) return Failure(R_X.check.status, R_X.check.message);
-  const StatusOr<Eigen::Matrix3d> R_Z = Orthonormalize(M_Z);
-  if (!R_Z.ok()) return Failure(R_Z.check.status, R_Z.check.message);
+  result.summary.rotation_scale_x = std::cbrt(std::abs(M_X.determinant()));
+  result.summary.rotation_scale_z = std::cbrt(std::abs(M_Z.determinant()));
+  const StatusOr<Eigen::Matrix3d> R_X = OrthonormalizeBlock(M_X, "Li's least-squares solution");
+  if (!R_X.ok()) return Failure(R_X.check);
+  const StatusOr<Eigen::Matrix3d> R_Z = OrthonormalizeBlock(M_Z, "Li's least-squares solution");
+  if (!R_Z.ok()) return Failure(R_Z.check);
 
   // Step 3.
   result.X = Rigid3(R_X.value, y.segment<3>(kKronColTx - 1));

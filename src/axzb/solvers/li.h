@@ -18,10 +18,8 @@
 // OpenCV builds it for the poses it is given, and its base2world,
 // gripper2cam are then our X, Z). Not on the inverted poses A_i^-1, B_i^-1,
 // where OpenCV's frame names would put them: their translations -R_A^T t_A
-// carry the rotation noise times |t_A|, which on the paper's Gaussian
-// simulation (case 4, seeds 1..200) takes the mean paper error from 1.8x to
-// 59x the mean Cramer-Rao bound at n = 10 (li_test.cc), and from 235x to
-// 6100x at n = 5.
+// carry the rotation noise times |t_A|, many times worse (li_test.cc,
+// README).
 //
 //  1. Ordinary linear least squares over all 12n rows (Li's method; not the
 //     total least squares of `kronecker-paper`). OpenCV forms the 12n x 24
@@ -31,16 +29,14 @@
 //     matrix), equilibrate them to unit diagonal and solve by pivoted LDLT.
 //     Normal equations square the condition number of C: in mm, on three
 //     stations of the paper's data, cond(C)^2 ~ 1e7 to 2e9 after
-//     equilibration and the plain solve is off by up to 8e-8 (relative). So
-//     we follow with `refinement_steps` steps of iterative refinement on the
-//     residual computed from the data (corrected semi-normal equations: one
-//     more pass over the pairs each, still O(1) memory), each contracting
-//     the error by ~ eps cond(C)^2. With the default 2 the result agrees
-//     with a long-double QR solve to ~2e-15, and with OpenCV's SVD solve to
-//     its own error, ~3e-11 in mm (5e-15 in m).
-//  2. Orthonormalization as OpenCV's: M is scaled by sign(det M) and
-//     projected onto SO(3) (ProjectToSO3: SVD, U V^T, det +1; the same polar
-//     factor as OpenCV's normalizeRotation).
+//     equilibration, so the plain solve loses digits. We follow with
+//     `refinement_steps` steps of iterative refinement on the residual
+//     computed from the data (corrected semi-normal equations: one more pass
+//     over the pairs each, still O(1) memory), each contracting the error by
+//     ~ eps cond(C)^2, which brings the result to OpenCV's SVD solve within
+//     OpenCV's own rounding (tests/opencv_agreement_test.cc).
+//  2. Orthonormalization as OpenCV's (numerics/orthonormalize.h): M is
+//     scaled by sign(det M) and projected onto SO(3).
 //  3. t_X, t_Z are the least-squares values of step 1, not re-solved with
 //     the projected rotations.
 //
@@ -59,9 +55,10 @@
 #define AXZB_SOLVERS_LI_H_
 
 #include <string>
+#include <vector>
 
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 
 namespace axzb {
 
@@ -78,10 +75,17 @@ struct LiOptions {
   bool IsValid(std::string* error) const;
 };
 
-// info keys: "pivot_ratio" (smallest over largest pivot of the equilibrated
-// normal matrix), "rotation_scale_x" and "rotation_scale_z" (|det M|^(1/3)
-// of the least-squares blocks before projection; 1 on exact data).
-CalibrationResult SolveLi(const Problem& problem, const LiOptions& options = {});
+struct LiSummary {
+  // Smallest over largest pivot of the equilibrated normal matrix.
+  double pivot_ratio = 0.0;
+  // |det M|^(1/3) of the least-squares blocks before projection (1 on exact
+  // data).
+  double rotation_scale_x = 0.0;
+  double rotation_scale_z = 0.0;
+  std::vector<SummaryField> Fields() const;
+};
+
+Solution<LiSummary> SolveLi(const Problem& problem, const LiOptions& options = {});
 
 }  // namespace axzb
 

@@ -50,7 +50,7 @@ DenseLi SolveDense(const std::vector<PosePair>& pairs) {
 
 // Largest difference, rotations in radians, translations relative to the
 // data's scale.
-double Difference(const CalibrationResult& r, const DenseLi& d, double scale) {
+double Difference(const Solution<LiSummary>& r, const DenseLi& d, double scale) {
   return std::max({RotationAngle(r.X.rotation, d.X.rotation),
                    RotationAngle(r.Z.rotation, d.Z.rotation),
                    TranslationError(r.X, d.X) / scale, TranslationError(r.Z, d.Z) / scale});
@@ -59,14 +59,14 @@ double Difference(const CalibrationResult& r, const DenseLi& d, double scale) {
 TEST(Li, FullDoublePrecisionOnExactData) {
   for (int n : {3, 10, 1000}) {
     const Simulation sim = PaperData(n, NoiseCase::kNone, 21);
-    const CalibrationResult r = SolveLi(sim.problem);
+    const auto r = SolveLi(sim.problem);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-11) << n;
     EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-11) << n;
     EXPECT_LT(TranslationError(r.X, sim.X_true), 1e-10) << n;
     EXPECT_LT(TranslationError(r.Z, sim.Z_true), 1e-10) << n;
-    EXPECT_NEAR(r.info.at("rotation_scale_x"), 1.0, 1e-12) << n;
-    EXPECT_NEAR(r.info.at("rotation_scale_z"), 1.0, 1e-12) << n;
+    EXPECT_NEAR(r.summary.rotation_scale_x, 1.0, 1e-12) << n;
+    EXPECT_NEAR(r.summary.rotation_scale_z, 1.0, 1e-12) << n;
   }
 }
 
@@ -86,8 +86,8 @@ TEST(Li, NormalEquationsMatchTheDenseLeastSquares) {
         sim.problem.pairs = ScaleTranslations(sim.problem.pairs, unit);
         const double scale = CharacteristicLength(sim.problem.pairs);
         const DenseLi dense = SolveDense(sim.problem.pairs);
-        const CalibrationResult a = SolveLi(sim.problem);
-        const CalibrationResult b = SolveLi(sim.problem, no_refinement);
+        const auto a = SolveLi(sim.problem);
+        const auto b = SolveLi(sim.problem, no_refinement);
         ASSERT_TRUE(a.ok() && b.ok()) << a.message << b.message;
         refined = std::max(refined, Difference(a, dense, scale));
         plain = std::max(plain, Difference(b, dense, scale));
@@ -105,8 +105,8 @@ TEST(Li, DependsOnTheLengthUnit) {
   const Simulation mm = PaperData(10, NoiseCase::kOnBoth, 3);
   Problem m = mm.problem;
   m.pairs = ScaleTranslations(m.pairs, 1e-3);
-  const CalibrationResult a = SolveLi(mm.problem);
-  const CalibrationResult b = SolveLi(m);
+  const auto a = SolveLi(mm.problem);
+  const auto b = SolveLi(m);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_GT(RotationErrorDeg(a.X, b.X), 1e-3);
 }
@@ -123,7 +123,7 @@ TEST(Li, RejectsDataWithoutALengthScale) {
     const Eigen::Vector3d t_B = Z.rotation.transpose() * (R_A * X.translation - Z.translation);
     problem.pairs.push_back({Rigid3(R_A, Eigen::Vector3d::Zero()), Rigid3(R_B, t_B)});
   }
-  const CalibrationResult r = SolveLi(problem);
+  const auto r = SolveLi(problem);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
 }
 
@@ -143,7 +143,7 @@ TEST(Li, RejectsInvalidOptions) {
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("refinement_steps"), std::string::npos);
-  const CalibrationResult r = SolveLi(PaperData(5, NoiseCase::kNone).problem, o);
+  const auto r = SolveLi(PaperData(5, NoiseCase::kNone).problem, o);
   EXPECT_EQ(r.status, Status::kInvalidOptions);
 }
 

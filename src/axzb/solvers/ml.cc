@@ -1,18 +1,22 @@
 #include "axzb/solvers/ml.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <vector>
 
-#include <ceres/ceres.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <ceres/ceres.h>
 
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
+#include "axzb/model/noise.h"
+#include "axzb/model/residual.h"
 #include "axzb/model/uncertainty.h"
+#include "axzb/solvers/internal/cores.h"
+#include "axzb/solvers/internal/input.h"
 
 namespace axzb {
 
@@ -46,6 +50,19 @@ std::optional<MlLoss> StringToMlLoss(const std::string& name) {
     if (name == MlLossToString(loss)) return loss;
   }
   return std::nullopt;
+}
+
+std::vector<SummaryField> MlSummary::Fields() const {
+  std::vector<SummaryField> fields = {{"start_cost", start_cost},
+                                      {"final_cost", final_cost},
+                                      {"iterations", static_cast<double>(iterations)},
+                                      {"polish_steps", static_cast<double>(polish_steps)},
+                                      {"noise_estimated", noise_estimated ? 1.0 : 0.0}};
+  if (noise_estimated) {
+    fields.push_back({"estimated_rotation_sigma_deg", estimated_rotation_sigma_deg});
+    fields.push_back({"estimated_translation_sigma", estimated_translation_sigma});
+  }
+  return fields;
 }
 
 namespace {
@@ -182,53 +199,43 @@ Rigid3 Retract(const Rigid3& T, const Eigen::Matrix<double, 6, 1>& d) {
   return Rigid3(T.rotation * ExpSO3(d.head<3>()), T.translation + d.tail<3>());
 }
 
-// Isotropic noise on A from the residuals at (X, Z), 12 parameters fitted;
-// zero deviations are floored relative to the other through the data's
-// length scale so that the model stays usable on exact data.
-NoiseModel EstimateNoise(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z) {
-  double rot2 = 0.0, trans2 = 0.0;
-  for (const PosePair& pair : pairs) {
-    const Vector6d e = PairError(pair, X, Z);
-    rot2 += e.head<3>().squaredNorm();
-    trans2 += e.tail<3>().squaredNorm();
-  }
-  const double dof = std::max(1.0, 3.0 * pairs.size() - 6.0);
-  const double length = CharacteristicLength(pairs);
-  NoiseModel model;
-  model.A.rotation_rad = std::sqrt(rot2 / dof);
-  model.A.translation = std::sqrt(trans2 / dof);
-  model.A.rotation_rad = std::max({model.A.rotation_rad, 1e-9 * model.A.translation / length, 1e-15});
-  model.A.translation = std::max({model.A.translation, 1e-9 * model.A.rotation_rad * length, 1e-15 * length});
-  return model;
-}
-
 }  // namespace
 
-CalibrationResult SolveMl(const Problem& problem, const MlOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
-  const CalibrationResult start = SolveKronecker(problem, options.start);
-  if (!start.ok()) return start;
-  return RefineMl(problem, start.X, start.Z, options);
+Solution<MlSummary> SolveMl(const Problem& problem, const MlOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kMl, problem, options,
+                                                 options.start.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::MlCore(problem, options);
 }
 
-CalibrationResult RefineMl(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
-                           const MlOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
-  const std::vector<PosePair>& pairs = problem.pairs;
-  Check check = CheckPairs(pairs, 3);
-  if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
+Solution<MlSummary> internal::MlCore(const Problem& problem, const MlOptions& options) {
+  const Solution<KroneckerSummary> start = KroneckerCore(problem, options.start);
+  if (!start.ok()) return Failure(start.status, start.message);
+  return RefineMlCore(problem, start.X, start.Z, options);
+}
+
+Solution<MlSummary> RefineMl(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
+                             const MlOptions& options) {
+  Check check = internal::CheckSolverInput(Method::kMl, problem, options,
+                                           options.start.observability_tolerance_rad);
   if (check.ok()) check = CheckRigid(X0, "initial X");
   if (check.ok()) check = CheckRigid(Z0, "initial Z");
-  if (check.ok()) check = CheckObservable(pairs, options.start.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check.status, check.message);
-  CalibrationResult start;
+  if (!check.ok()) return Failure(check);
+  return internal::RefineMlCore(problem, X0, Z0, options);
+}
+
+Solution<MlSummary> internal::RefineMlCore(const Problem& problem, const Rigid3& X0,
+                                           const Rigid3& Z0, const MlOptions& options) {
+  const std::vector<PosePair>& pairs = problem.pairs;
+  struct {
+    Rigid3 X, Z;
+  } start;
   start.X = Rigid3(ProjectToSO3(X0.rotation), X0.translation);
   start.Z = Rigid3(ProjectToSO3(Z0.rotation), Z0.translation);
 
-  const bool estimated = !problem.noise.has_value();
-  NoiseModel model = estimated ? EstimateNoise(pairs, start.X, start.Z) : *problem.noise;
+  const std::optional<NoiseModel> given = GivenNoise(problem);
+  const bool estimated = !given.has_value();
+  NoiseModel model = estimated ? EstimateNoise(pairs, start.X, start.Z) : *given;
   const bool reweight = estimated || model.B.rotation_rad > 0.0 || model.B.translation > 0.0;
 
   // Parameter blocks, Eigen quaternion order (x, y, z, w).
@@ -306,7 +313,7 @@ CalibrationResult RefineMl(const Problem& problem, const Rigid3& X0, const Rigid
     if (moved < 1e-14) break;
   }
 
-  CalibrationResult result;
+  Solution<MlSummary> result;
   // The final objective, and the start measured by it.
   const double final_cost = Cost(pairs, whitening, X, Z, loss.get());
   const double start_cost = Cost(pairs, whitening, start.X, start.Z, loss.get());
@@ -318,24 +325,26 @@ CalibrationResult RefineMl(const Problem& problem, const Rigid3& X0, const Rigid
     result.Z = start.Z;
     result.warnings.push_back("ml: the search ended above its start's cost; returning the start");
   }
-  result.info["start_cost"] = start_cost;
-  result.info["final_cost"] = std::min(final_cost, start_cost);
-  result.info["iterations"] = iterations;
-  result.info["polish_steps"] = polish_steps;
-  result.info["noise_estimated"] = estimated ? 1.0 : 0.0;
+  result.summary.start_cost = start_cost;
+  result.summary.final_cost = std::min(final_cost, start_cost);
+  result.summary.iterations = iterations;
+  result.summary.polish_steps = polish_steps;
+  result.summary.noise_estimated = estimated;
   if (estimated) {
     model = EstimateNoise(pairs, result.X, result.Z);
-    result.info["estimated_rotation_sigma_deg"] = model.A.rotation_rad * kDegPerRad;
-    result.info["estimated_translation_sigma"] = model.A.translation;
+    result.summary.estimated_rotation_sigma_deg = model.A.rotation_rad * kDegPerRad;
+    result.summary.estimated_translation_sigma = model.A.translation;
     char note[200];
     std::snprintf(note, sizeof(note),
-                  "no noise model given: weights estimated from the residuals (%.3g deg, %.3g per axis, "
-                  "attributed to A)",
+                  "%s: weights estimated from the residuals (%.3g deg, %.3g per axis, attributed to A)",
+                  problem.noise ? "the noise model is all zero, which gives no weights"
+                                : "no noise model given",
                   model.A.rotation_rad * kDegPerRad, model.A.translation);
     result.warnings.push_back(note);
   }
   if (options.compute_uncertainty) {
-    const StatusOr<Uncertainty> u = FirstOrderCovariance(pairs, result.X, result.Z, model);
+    const StatusOr<Uncertainty> u =
+        UncertaintyFromInformation(InformationMatrix(pairs, result.X, result.Z, model));
     if (u.ok()) {
       result.uncertainty = u.value;
     } else {

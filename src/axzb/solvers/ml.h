@@ -26,10 +26,10 @@
 // nothing beyond it). The returned cost is never above the start's: if the
 // search ends worse, the start is returned with a warning.
 //
-// Without a noise model the noise is taken as isotropic on A with its
-// rotation and translation deviations estimated from the residuals (RMS per
-// axis, corrected for the 12 fitted parameters), re-estimated after each
-// round; the result says so in `warnings` and `info` (estimated_*).
+// Without a noise model (absent or all zero: GivenNoise, model/noise.h) the
+// noise is taken as isotropic on A with its rotation and translation
+// deviations estimated from the residuals (EstimateNoise), re-estimated
+// after each round; the result says so in `warnings` and its summary.
 //
 // Uncertainty: the first-order covariance (FirstOrderCovariance) at the
 // estimate, under the given or estimated model, in the CONTRACT.md
@@ -43,10 +43,11 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "axzb/core/problem.h"
 #include "axzb/solvers/kronecker.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 
 namespace axzb {
 
@@ -85,17 +86,27 @@ struct MlOptions {
   bool IsValid(std::string* error) const;
 };
 
-// info keys: "start_cost", "final_cost" (half the (ML) objective, or half
-// sum_i rho(s_i) with a loss, at the final weights), "iterations" (Ceres LM iterations), "polish_steps",
-// "noise_estimated" (0/1) and, when 1, "estimated_rotation_sigma_deg",
-// "estimated_translation_sigma".
-CalibrationResult SolveMl(const Problem& problem, const MlOptions& options = {});
+struct MlSummary {
+  // Half the (ML) objective, or half sum_i rho(s_i) with a loss, at the final
+  // weights: at the start and at the result.
+  double start_cost = 0.0;
+  double final_cost = 0.0;
+  int iterations = 0;    // Ceres Levenberg-Marquardt iterations
+  int polish_steps = 0;  // Gauss-Newton steps taken
+  // Without a noise model: the estimated isotropic noise on A.
+  bool noise_estimated = false;
+  double estimated_rotation_sigma_deg = 0.0;
+  double estimated_translation_sigma = 0.0;
+  std::vector<SummaryField> Fields() const;
+};
+
+Solution<MlSummary> SolveMl(const Problem& problem, const MlOptions& options = {});
 
 // The same refinement from a given start (X0, Z0) instead of `kronecker`
 // (for robust estimation, or a user's prior calibration). The start's
 // rotations are projected onto SO(3) first.
-CalibrationResult RefineMl(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
-                           const MlOptions& options = {});
+Solution<MlSummary> RefineMl(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
+                             const MlOptions& options = {});
 
 }  // namespace axzb
 

@@ -14,7 +14,12 @@
 #include "axzb/core/random.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
+#include "axzb/model/noise.h"
+#include "axzb/numerics/vec.h"
+#include "axzb/solvers/internal/cores.h"
+#include "axzb/solvers/internal/input.h"
 #include "axzb/solvers/internal/kronecker_system.h"
+#include "axzb/solvers/internal/mpso_swarm.h"
 
 namespace axzb {
 
@@ -71,15 +76,64 @@ bool MpsoOptions::IsValid(std::string* error) const {
   return ValidBox(range_tX, "range_tX", error) && ValidBox(range_tZ, "range_tZ", error);
 }
 
+std::vector<SummaryField> MpsoSummary::Fields() const {
+  std::vector<SummaryField> fields = {
+      {"iterations", static_cast<double>(iterations)},
+      {"evaluations", evaluations},
+      {"swarm_fitness", swarm_fitness},
+      {"final_fitness", final_fitness},
+      {"polish_iterations", static_cast<double>(polish_iterations)},
+      {"stopped_on_stagnation", stopped_on_stagnation ? 1.0 : 0.0},
+      {"weight_rotation", weight_rotation},
+      {"weight_translation", weight_translation},
+      {"final_weight_rotation", final_weight_rotation},
+      {"final_weight_translation", final_weight_translation},
+      {"noise_estimated", noise_estimated ? 1.0 : 0.0},
+      {"reweight_rounds", static_cast<double>(reweight_rounds)},
+      {"range_tx", range_tx},
+      {"range_tz", range_tz}};
+  if (polished) fields.push_back({"swarms_at_best", static_cast<double>(swarms_at_best)});
+  return fields;
+}
+
+namespace internal {
+
+// Equations (12), (13), then the mutation (15), then the walls.
+void MoveParticle(const MpsoOptions& o, const MpsoCoords& mutation_sd, const MpsoCoords& g,
+                  double inertia, int k, MpsoParticle* p) {
+  const double vmax = o.velocity_clamp;
+  for (int d = 0; d < kMpsoDim; ++d) {
+    const double r1 = p->rng.Uniform(), r2 = p->rng.Uniform();
+    const double v = inertia * p->v[d] + o.c1 * r1 * (p->best_u[d] - p->u[d]) +
+                     o.c2 * r2 * (g[d] - p->u[d]);
+    p->v[d] = std::clamp(v, -vmax, vmax);
+    p->u[d] += p->v[d];
+  }
+  const double sd = 1.0 / std::sqrt(static_cast<double>(k));
+  for (int d = 0; d < kMpsoDim; ++d) {
+    if (p->rng.Uniform() < o.mutation_probability) p->u[d] += mutation_sd[d] * sd * p->rng.Gaussian();
+  }
+  for (int d = 0; d < kMpsoDim; ++d) {
+    if (p->u[d] > 1.0 || p->u[d] < -1.0) {
+      p->u[d] = std::clamp(p->u[d], -1.0, 1.0);
+      p->v[d] = 0.0;
+    }
+  }
+}
+
+}  // namespace internal
+
 namespace {
 
-constexpr int kDim = 14;
+using internal::kMpsoDim;
+constexpr int kDim = kMpsoDim;
 constexpr int kQx = 0, kQz = 4, kTx = 8, kTz = 11;  // offsets in x
 constexpr int kPacked = kKronCols * (kKronCols + 1) / 2;
 constexpr int kRefineRounds = 4;
+constexpr int kReweightRounds = 6;
 constexpr double kEigenvalueFloor = 1e-13;
 
-using Coords = std::array<double, kDim>;
+using Coords = internal::MpsoCoords;
 using Vector25 = Eigen::Matrix<double, kKronCols, 1>;
 using Matrix25 = Eigen::Matrix<double, kKronCols, kKronCols>;
 using Vector12 = Eigen::Matrix<double, 12, 1>;
@@ -104,26 +158,14 @@ void QuaternionToMatrix(const double* q, double scale, double* r) {
   r[8] = scale * (ww - xx - yy + zz);
 }
 
-// y = [1, vec(R_X), vec(R_Z), t_X, t_Z] of equation (10).
-Vector25 Stack(const Rigid3& X, const Rigid3& Z) {
-  Vector25 y;
-  y(kKronColB) = 1.0;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      y(kKronColRx + 3 * r + c) = X.rotation(r, c);
-      y(kKronColRz + 3 * r + c) = Z.rotation(r, c);
-    }
-  }
-  y.segment<3>(kKronColTx) = X.translation;
-  y.segment<3>(kKronColTz) = Z.translation;
-  return y;
-}
+Vector25 Stack(const Rigid3& X, const Rigid3& Z) { return StackUnknowns(X, Z); }
 
 // Everything the search needs from the data, with translations in units of
 // the characteristic length L0 (so that sums and coordinates are O(1)).
 struct Setup {
   double L0 = 1.0;
   int n = 0;
+  std::optional<NoiseModel> noise;  // GivenNoise: nullopt means estimate it
   Matrix25 rot_rows = Matrix25::Zero();    // D_rot^T D_rot
   Matrix25 trans_rows = Matrix25::Zero();  // D_trans^T D_trans
   // x = center + half * u, per coordinate of x (quaternions: 0 +- 1).
@@ -146,6 +188,7 @@ StatusOr<Setup> Prepare(const Problem& problem, const MpsoOptions& options) {
   const std::vector<PosePair>& pairs = problem.pairs;
   s.n = static_cast<int>(pairs.size());
   s.L0 = CharacteristicLength(pairs);
+  s.noise = GivenNoise(problem);
   KroneckerNormalEquations normal;
   Eigen::Matrix3d sum_ra = Eigen::Matrix3d::Zero(), sum_rb = Eigen::Matrix3d::Zero();
   std::vector<Eigen::Vector3d> ta, tb, ua, ub;
@@ -200,21 +243,31 @@ struct Weights {
   double translation = 1.0;
 };
 
-Weights ChooseWeights(const std::optional<NoiseModel>& noise, double L0, double tx_norm) {
-  if (noise) {
-    const double ra2 = Square(noise->A.rotation_rad);
-    const double s_r2 = 2.0 / 3.0 * (ra2 + Square(noise->B.rotation_rad));
-    const double s_t2 = Square(noise->A.translation) + Square(noise->B.translation) +
-                        2.0 / 3.0 * ra2 * Square(tx_norm);
-    if (s_r2 > 0.0 || s_t2 > 0.0) {
-      const double ratio =
-          s_r2 > 0.0 ? std::sqrt(s_t2 / s_r2) : std::numeric_limits<double>::infinity();
-      const double balance = std::clamp(ratio, 1e-3 * L0, 1e3 * L0);
-      const double s = std::max(std::sqrt(s_r2), std::sqrt(s_t2) / balance);
-      return {1.0 / Square(s), 1.0 / Square(s * balance)};
-    }
-  }
-  return {1.0, 1.0 / Square(L0)};
+// mu1 = 1 / s_r^2, mu2 = 1 / s_t^2 from the expected squared row residuals
+// (model/noise.h, data units), the balance s_t / s_r clamped as
+// BalanceLength does; the data's scale (mu1 = 1, mu2 = 1 / L0^2) when the
+// rows are exact.
+Weights WeightsOf(const RowNoise& row, double L0) {
+  const std::optional<double> balance = BalanceLength(row, L0);
+  if (!balance) return {1.0, 1.0 / Square(L0)};
+  const double s = std::max(std::sqrt(row.rotation), std::sqrt(row.translation) / *balance);
+  return {1.0 / Square(s), 1.0 / Square(s * *balance)};
+}
+
+// The weights of a given noise model at |t_X| (data units); the data's scale
+// without one (the swarm's weights, before any fit).
+Weights ModelWeights(const Setup& s, double tx_norm) {
+  if (!s.noise) return {1.0, 1.0 / Square(s.L0)};
+  return WeightsOf(RowNoiseOf(*s.noise, tx_norm), s.L0);
+}
+
+// Without a model, the weights estimated from the rows' residuals at (X, Z)
+// (internal units; RowNoiseAt); with one, ModelWeights at this |t_X|.
+Weights WeightsAt(const Setup& s, const Rigid3& X, const Rigid3& Z) {
+  if (s.noise) return ModelWeights(s, s.L0 * X.translation.norm());
+  RowNoise row = RowNoiseAt(s.rot_rows, s.trans_rows, s.n, X, Z);
+  row.translation *= Square(s.L0);
+  return WeightsOf(row, s.L0);
 }
 
 // U with U^T U = M = mu1 D_rot^T D_rot + mu2 D_trans^T D_trans (internal
@@ -364,68 +417,52 @@ Polished Polish(const Matrix25& U, const Setup& s, Rigid3 X, Rigid3 Z, int max_i
   return p;
 }
 
-// Polish with the weights at the current |t_X|, re-derived after each
-// round until they hold still (at once without a noise model).
-Polished Refine(const Setup& s, const std::optional<NoiseModel>& noise, const Rigid3& X,
-                const Rigid3& Z, int max_iterations) {
+// Polish with weights from `choose` at the current estimate, re-derived
+// after each round until they hold still (relative 1e-9) or `rounds` ran.
+template <typename Choose>
+Polished Refine(const Setup& s, Choose choose, const Rigid3& X, const Rigid3& Z,
+                int max_iterations, int rounds, Weights* final_weights, int* rounds_run) {
   Polished p;
   p.X = X;
   p.Z = Z;
-  Weights weights = ChooseWeights(noise, s.L0, s.L0 * X.translation.norm());
-  int iterations = 0, evaluations = 0;
-  for (int round = 0; round < kRefineRounds; ++round) {
+  Weights weights = choose(X, Z);
+  int iterations = 0, evaluations = 0, round = 0;
+  while (round < rounds) {
+    ++round;
     p = Polish(SquareRoot(s, weights), s, p.X, p.Z, max_iterations);
     iterations += p.iterations;
     evaluations += p.evaluations;
-    const Weights next = ChooseWeights(noise, s.L0, s.L0 * p.X.translation.norm());
+    const Weights next = choose(p.X, p.Z);
     if (std::abs(next.translation / weights.translation - 1.0) < 1e-9 &&
         std::abs(next.rotation / weights.rotation - 1.0) < 1e-9) {
       break;
     }
     weights = next;
   }
+  // The fitness under the weights of the last polish.
+  if (final_weights) *final_weights = weights;
+  if (rounds_run) *rounds_run = round;
   p.iterations = iterations;
   p.evaluations = evaluations;
   return p;
 }
 
-struct Particle {
-  explicit Particle(uint64_t seed) : rng(seed) {}
-  Coords u{}, v{}, best_u{};
-  double best_f = std::numeric_limits<double>::infinity();
-  Rng rng;
-};
-
-// Equations (12), (13), then the mutation (15), then the walls.
-void Move(const MpsoOptions& o, const Coords& mutation_sd, const Coords& g, double inertia,
-          int k, Particle* p) {
-  const double vmax = o.velocity_clamp;
-  for (int d = 0; d < kDim; ++d) {
-    const double r1 = p->rng.Uniform(), r2 = p->rng.Uniform();
-    const double v = inertia * p->v[d] + o.c1 * r1 * (p->best_u[d] - p->u[d]) +
-                     o.c2 * r2 * (g[d] - p->u[d]);
-    p->v[d] = std::clamp(v, -vmax, vmax);
-    p->u[d] += p->v[d];
-  }
-  const double sd = 1.0 / std::sqrt(static_cast<double>(k));
-  for (int d = 0; d < kDim; ++d) {
-    if (p->rng.Uniform() < o.mutation_probability) p->u[d] += mutation_sd[d] * sd * p->rng.Gaussian();
-  }
-  for (int d = 0; d < kDim; ++d) {
-    if (p->u[d] > 1.0 || p->u[d] < -1.0) {
-      p->u[d] = std::clamp(p->u[d], -1.0, 1.0);
-      p->v[d] = 0.0;
-    }
-  }
+// The polish of a swarm's G (or a given start): with a model, its weights at
+// the current |t_X|; without one, the data's scale, comparable across
+// swarms.
+Polished RefineWithModel(const Setup& s, const Rigid3& X, const Rigid3& Z, int max_iterations,
+                         Weights* final_weights = nullptr) {
+  const auto choose = [&s](const Rigid3& X_, const Rigid3&) { return ModelWeights(s, s.L0 * X_.translation.norm()); };
+  return Refine(s, choose, X, Z, max_iterations, kRefineRounds, final_weights, nullptr);
 }
 
-Check CheckData(const Problem& problem, const MpsoOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) return Check::Fail(Status::kInvalidOptions, error);
-  Check check = CheckPairs(problem.pairs, 3);
-  if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
-  if (check.ok()) check = CheckObservable(problem.pairs, options.observability_tolerance_rad);
-  return check;
+// Without a model: solve, estimate the weights from the residuals, polish,
+// until the weights hold still (model/noise.h: every weighted method uses
+// the residuals' estimate).
+Polished RefineEstimated(const Setup& s, const Rigid3& X, const Rigid3& Z, int max_iterations,
+                         Weights* final_weights, int* rounds_run) {
+  const auto choose = [&s](const Rigid3& X_, const Rigid3& Z_) { return WeightsAt(s, X_, Z_); };
+  return Refine(s, choose, X, Z, max_iterations, kReweightRounds, final_weights, rounds_run);
 }
 
 Rigid3 ToDataUnits(Rigid3 pose, double L0) {
@@ -445,8 +482,8 @@ struct SwarmRun {
 
 // Equations (12)-(15) for swarm `index` until max_iterations or stagnation,
 // then the polish of its G.
-SwarmRun RunSwarm(const Problem& problem, const Setup& s, const Fitness& fitness,
-                  const Matrix25& root, const MpsoOptions& o, int index) {
+SwarmRun RunSwarm(const Setup& s, const Fitness& fitness, const Matrix25& root,
+                  const MpsoOptions& o, int index) {
   Coords mutation_sd;
   for (int d = 0; d < kDim; ++d) {
     mutation_sd[d] = o.mutation_scale == MpsoMutationScale::kRange
@@ -459,11 +496,11 @@ SwarmRun RunSwarm(const Problem& problem, const Setup& s, const Fitness& fitness
     return x;
   };
   // Positions uniform in the ranges, velocities in +-v_max.
-  std::vector<Particle> swarm;
+  std::vector<internal::MpsoParticle> swarm;
   swarm.reserve(o.swarm_size);
   for (int j = 0; j < o.swarm_size; ++j) {
     const uint64_t stream = static_cast<uint64_t>(index) * o.swarm_size + j;
-    Particle& p = swarm.emplace_back(DeriveSeed(o.seed, stream));
+    internal::MpsoParticle& p = swarm.emplace_back(DeriveSeed(o.seed, stream));
     for (int d = 0; d < kDim; ++d) p.u[d] = p.rng.Uniform(-1.0, 1.0);
     for (int d = 0; d < kDim; ++d) p.v[d] = p.rng.Uniform(-o.velocity_clamp, o.velocity_clamp);
   }
@@ -472,11 +509,11 @@ SwarmRun RunSwarm(const Problem& problem, const Setup& s, const Fitness& fitness
   for (int k = 0; k < o.max_iterations && !run.stagnated; ++k) {
     if (k > 0) {
       const double inertia = o.w_max - (o.w_max - o.w_min) * k / o.max_iterations;  // (14)
-      for (Particle& p : swarm) Move(o, mutation_sd, g, inertia, k, &p);
+      for (internal::MpsoParticle& p : swarm) internal::MoveParticle(o, mutation_sd, g, inertia, k, &p);
     }
     int best = 0;
     for (int j = 0; j < o.swarm_size; ++j) {
-      Particle& p = swarm[j];
+      internal::MpsoParticle& p = swarm[j];
       const double f = fitness(to_x(p.u));
       if (f < p.best_f) {
         p.best_f = f;
@@ -498,7 +535,7 @@ SwarmRun RunSwarm(const Problem& problem, const Setup& s, const Fitness& fitness
   run.end.X = PoseOf(x, kQx, kTx);
   run.end.Z = PoseOf(x, kQz, kTz);
   if (o.polish) {
-    run.end = Refine(s, problem.noise, run.end.X, run.end.Z, o.polish_max_iterations);
+    run.end = RefineWithModel(s, run.end.X, run.end.Z, o.polish_max_iterations);
     run.polish_iterations = run.end.iterations;
     run.evaluations += run.end.evaluations;
   } else {
@@ -509,21 +546,19 @@ SwarmRun RunSwarm(const Problem& problem, const Setup& s, const Fitness& fitness
 
 }  // namespace
 
-MpsoSolution SolveMpsoWithHistory(const Problem& problem, const MpsoOptions& options) {
-  MpsoSolution out;
-  const Check check = CheckData(problem, options);
-  if (!check.ok()) {
-    out.result = Failure(check.status, check.message);
-    return out;
-  }
+Solution<MpsoSummary> SolveMpso(const Problem& problem, const MpsoOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
+                                                 options.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
+  return internal::MpsoCore(problem, options);
+}
+
+Solution<MpsoSummary> internal::MpsoCore(const Problem& problem, const MpsoOptions& options) {
   const StatusOr<Setup> prepared = Prepare(problem, options);
-  if (!prepared.ok()) {
-    out.result = Failure(prepared.check.status, prepared.check.message);
-    return out;
-  }
+  if (!prepared.ok()) return Failure(prepared.check);
   const Setup& s = prepared.value;
   const Eigen::Vector3d tx_center(s.center[kTx], s.center[kTx + 1], s.center[kTx + 2]);
-  const Weights weights = ChooseWeights(problem.noise, s.L0, s.L0 * tx_center.norm());
+  const Weights weights = ModelWeights(s, s.L0 * tx_center.norm());
   const Matrix25 root = SquareRoot(s, weights);
   const Fitness fitness(root, options.normalize_quaternions,
                         options.penalty_weight * s.n * weights.rotation);
@@ -535,7 +570,7 @@ MpsoSolution SolveMpsoWithHistory(const Problem& problem, const MpsoOptions& opt
   std::vector<SwarmRun> runs(ns);
   const auto run_block = [&](int t) {
     for (int i = t * ns / threads; i < (t + 1) * ns / threads; ++i) {
-      runs[i] = RunSwarm(problem, s, fitness, root, options, i);
+      runs[i] = RunSwarm(s, fitness, root, options, i);
     }
   };
   std::vector<std::thread> workers;
@@ -556,24 +591,35 @@ MpsoSolution SolveMpsoWithHistory(const Problem& problem, const MpsoOptions& opt
     polish_iterations += runs[i].polish_iterations;
     all_stagnated = all_stagnated && runs[i].stagnated;
   }
+  Solution<MpsoSummary> result;
+  MpsoSummary& summary = result.summary;
   // A swarm that stopped early keeps its last best.
   for (size_t k = 0; k < iterations; ++k) {
     double best = std::numeric_limits<double>::infinity();
     for (const SwarmRun& r : runs) best = std::min(best, r.history[std::min(k, r.history.size() - 1)]);
-    out.history.push_back(best);
+    summary.history.push_back(best);
   }
   const SwarmRun& won = runs[winner];
-  CalibrationResult& result = out.result;
+  Polished end = won.end;
+  Weights final_weights = options.polish ? ModelWeights(s, s.L0 * end.X.translation.norm()) : weights;
+  summary.noise_estimated = !s.noise.has_value() && options.estimate_weights;
+  if (options.polish && !s.noise && options.estimate_weights) {
+    end = RefineEstimated(s, end.X, end.Z, options.polish_max_iterations, &final_weights,
+                          &summary.reweight_rounds);
+    polish_iterations += end.iterations;
+    evaluations += end.evaluations;
+  }
   result.status = Status::kOk;
-  result.X = ToDataUnits(won.end.X, s.L0);
-  result.Z = ToDataUnits(won.end.Z, s.L0);
+  result.X = ToDataUnits(end.X, s.L0);
+  result.Z = ToDataUnits(end.Z, s.L0);
+  summary.polished = options.polish;
   if (options.polish) {
     // Swarms whose polished G is the same minimum (to 1e-6, or 1e-9 n absolute).
     int agreeing = 0;
     for (const SwarmRun& r : runs) {
       agreeing += r.end.fitness <= won.end.fitness * (1.0 + 1e-6) + 1e-9 * s.n;
     }
-    result.info["swarms_at_best"] = agreeing;
+    summary.swarms_at_best = agreeing;
     if (agreeing == 1 && ns >= 3) {
       result.warnings.push_back(
           "mpso: only one of " + std::to_string(ns) +
@@ -581,27 +627,26 @@ MpsoSolution SolveMpsoWithHistory(const Problem& problem, const MpsoOptions& opt
           "(more swarms or particles make it surer)");
     }
   }
-  result.info["iterations"] = static_cast<double>(iterations);
-  result.info["evaluations"] = evaluations;
-  result.info["swarm_fitness"] = won.history.back();
-  result.info["final_fitness"] = won.end.fitness;
-  result.info["polish_iterations"] = polish_iterations;
-  result.info["stopped_on_stagnation"] = all_stagnated ? 1.0 : 0.0;
-  result.info["weight_rotation"] = weights.rotation;
-  result.info["weight_translation"] = weights.translation;
-  result.info["range_tx"] = s.L0 * *std::max_element(s.half.begin() + kTx, s.half.begin() + kTz);
-  result.info["range_tz"] = s.L0 * *std::max_element(s.half.begin() + kTz, s.half.end());
-  return out;
-}
-
-CalibrationResult SolveMpso(const Problem& problem, const MpsoOptions& options) {
-  return SolveMpsoWithHistory(problem, options).result;
+  summary.iterations = static_cast<int>(iterations);
+  summary.evaluations = evaluations;
+  summary.swarm_fitness = won.history.back();
+  summary.final_fitness = end.fitness;
+  summary.polish_iterations = polish_iterations;
+  summary.stopped_on_stagnation = all_stagnated;
+  summary.weight_rotation = weights.rotation;
+  summary.weight_translation = weights.translation;
+  summary.final_weight_rotation = final_weights.rotation;
+  summary.final_weight_translation = final_weights.translation;
+  summary.range_tx = s.L0 * *std::max_element(s.half.begin() + kTx, s.half.begin() + kTz);
+  summary.range_tz = s.L0 * *std::max_element(s.half.begin() + kTz, s.half.end());
+  return result;
 }
 
 StatusOr<double> MpsoFitness(const Problem& problem, const Rigid3& X, const Rigid3& Z,
                              const MpsoOptions& options) {
   StatusOr<double> out;
-  out.check = CheckData(problem, options);
+  out.check = internal::CheckSolverInput(Method::kMpso, problem, options,
+                                         options.observability_tolerance_rad);
   if (!out.ok()) return out;
   const StatusOr<Setup> prepared = Prepare(problem, options);
   if (!prepared.ok()) {
@@ -609,30 +654,43 @@ StatusOr<double> MpsoFitness(const Problem& problem, const Rigid3& X, const Rigi
     return out;
   }
   const Setup& s = prepared.value;
-  const Weights w = ChooseWeights(problem.noise, s.L0, X.translation.norm());
   const Rigid3 X_internal(X.rotation, X.translation / s.L0);
   const Rigid3 Z_internal(Z.rotation, Z.translation / s.L0);
+  const Weights w = ModelWeights(s, X.translation.norm());
   out.value = (SquareRoot(s, w) * Stack(X_internal, Z_internal)).squaredNorm();
   return out;
 }
 
-CalibrationResult PolishMpso(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
-                             const MpsoOptions& options) {
-  const Check check = CheckData(problem, options);
-  if (!check.ok()) return Failure(check.status, check.message);
+Solution<MpsoSummary> PolishMpso(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
+                                 const MpsoOptions& options) {
+  const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
+                                                 options.observability_tolerance_rad);
+  if (!check.ok()) return Failure(check);
   const StatusOr<Setup> prepared = Prepare(problem, options);
-  if (!prepared.ok()) return Failure(prepared.check.status, prepared.check.message);
+  if (!prepared.ok()) return Failure(prepared.check);
   const Setup& s = prepared.value;
-  const Polished p = Refine(s, problem.noise, Rigid3(X0.rotation, X0.translation / s.L0),
-                            Rigid3(Z0.rotation, Z0.translation / s.L0),
-                            options.polish_max_iterations);
-  CalibrationResult result;
+  Solution<MpsoSummary> result;
+  MpsoSummary& summary = result.summary;
+  Weights weights;
+  Polished p = RefineWithModel(s, Rigid3(X0.rotation, X0.translation / s.L0),
+                               Rigid3(Z0.rotation, Z0.translation / s.L0),
+                               options.polish_max_iterations, &weights);
+  summary.noise_estimated = !s.noise.has_value() && options.estimate_weights;
+  if (summary.noise_estimated) {
+    const Polished first = p;
+    p = RefineEstimated(s, first.X, first.Z, options.polish_max_iterations, &weights,
+                        &summary.reweight_rounds);
+    p.iterations += first.iterations;
+    p.evaluations += first.evaluations;
+  }
   result.status = Status::kOk;
   result.X = ToDataUnits(p.X, s.L0);
   result.Z = ToDataUnits(p.Z, s.L0);
-  result.info["final_fitness"] = p.fitness;
-  result.info["polish_iterations"] = p.iterations;
-  result.info["evaluations"] = p.evaluations;
+  summary.final_fitness = p.fitness;
+  summary.polish_iterations = p.iterations;
+  summary.evaluations = p.evaluations;
+  summary.final_weight_rotation = weights.rotation;
+  summary.final_weight_translation = weights.translation;
   return result;
 }
 

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "axzb/calibration/method.h"
+#include "axzb/calibration/solve.h"
 #include "axzb/model/metrics.h"
 #include "test_util.h"
 
@@ -25,7 +25,7 @@ TEST(Mpso, RecoversNoiseFreeDataFromRangesAlone) {
     SCOPED_TRACE("n = " + std::to_string(n));
     const Simulation sim = PaperData(n, NoiseCase::kNone, 31);
     const double scale = CharacteristicLength(sim.problem.pairs);
-    const CalibrationResult r = SolveMpso(sim.problem);
+    const auto r = SolveMpso(sim.problem);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-4);
     EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-4);
@@ -41,16 +41,16 @@ TEST(Mpso, SwarmAloneGetsNearOnNoiseFreeData) {
   const Simulation sim = PaperData(10, NoiseCase::kNone, 32);
   MpsoOptions o;
   o.polish = false;
-  const MpsoSolution s = SolveMpsoWithHistory(sim.problem, o);
-  const CalibrationResult& r = s.result;
+  const Solution<MpsoSummary> s = SolveMpso(sim.problem, o);
+  const auto& r = s;
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 10.0);
   EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 10.0);
   EXPECT_LT(TranslationError(r.X, sim.X_true), 100.0);
   EXPECT_LT(TranslationError(r.Z, sim.Z_true), 100.0);
-  EXPECT_LT(s.history.back(), 1e-2 * s.history.front());
-  EXPECT_EQ(r.info.at("polish_iterations"), 0.0);
-  EXPECT_EQ(r.info.count("swarms_at_best"), 0u);
+  EXPECT_LT(s.summary.history.back(), 1e-2 * s.summary.history.front());
+  EXPECT_EQ(r.summary.polish_iterations, 0);
+  EXPECT_FALSE(r.summary.polished);
 }
 
 // The paper's variant: unnormalized quaternions held near unit norm by the
@@ -59,7 +59,7 @@ TEST(Mpso, PenaltyVariantRecoversNoiseFreeData) {
   const Simulation sim = PaperData(10, NoiseCase::kNone, 33);
   MpsoOptions o;
   o.normalize_quaternions = false;
-  const CalibrationResult r = SolveMpso(sim.problem, o);
+  const auto r = SolveMpso(sim.problem, o);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-4);
   EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-4);
@@ -79,8 +79,8 @@ TEST(Mpso, SwarmIsUnitFreeUnlessTheMutationIsAbsolute) {
   MpsoOptions o;
   o.polish = false;
   const auto difference = [&](const MpsoOptions& options) {
-    const CalibrationResult a = SolveMpso(mm.problem, options);
-    const CalibrationResult b = SolveMpso(m, options);
+    const auto a = SolveMpso(mm.problem, options);
+    const auto b = SolveMpso(m, options);
     EXPECT_TRUE(a.ok() && b.ok());
     return std::max(RotationErrorDeg(a.X, b.X), RotationErrorDeg(a.Z, b.Z));
   };
@@ -94,24 +94,25 @@ TEST(Mpso, SameSeedSameResultWhateverTheThreads) {
   MpsoOptions o;
   o.seed = 99;
   o.num_threads = 1;
-  const MpsoSolution one = SolveMpsoWithHistory(sim.problem, o);
-  ASSERT_TRUE(one.result.ok()) << one.result.message;
+  const Solution<MpsoSummary> one = SolveMpso(sim.problem, o);
+  ASSERT_TRUE(one.ok()) << one.message;
   for (int threads : {1, 2, 4}) {
     SCOPED_TRACE("threads = " + std::to_string(threads));
     o.num_threads = threads;
-    const MpsoSolution other = SolveMpsoWithHistory(sim.problem, o);
-    ASSERT_TRUE(other.result.ok()) << other.result.message;
-    EXPECT_TRUE(BitIdentical(one.result.X, other.result.X));
-    EXPECT_TRUE(BitIdentical(one.result.Z, other.result.Z));
-    EXPECT_EQ(one.history, other.history);
-    EXPECT_EQ(one.result.info, other.result.info);
+    const Solution<MpsoSummary> other = SolveMpso(sim.problem, o);
+    ASSERT_TRUE(other.ok()) << other.message;
+    EXPECT_TRUE(BitIdentical(one.X, other.X));
+    EXPECT_TRUE(BitIdentical(one.Z, other.Z));
+    EXPECT_EQ(one.summary.history, other.summary.history);
+    EXPECT_EQ(one.summary.final_fitness, other.summary.final_fitness);
+    EXPECT_EQ(one.summary.evaluations, other.summary.evaluations);
   }
   // Without the polish the answer is the swarm's own, and still identical.
   o.polish = false;
   o.num_threads = 1;
-  const CalibrationResult a = SolveMpso(sim.problem, o);
+  const auto a = SolveMpso(sim.problem, o);
   o.num_threads = 3;
-  const CalibrationResult b = SolveMpso(sim.problem, o);
+  const auto b = SolveMpso(sim.problem, o);
   EXPECT_TRUE(BitIdentical(a.X, b.X));
   EXPECT_TRUE(BitIdentical(a.Z, b.Z));
 }
@@ -121,12 +122,12 @@ TEST(Mpso, TheSeedDrivesTheSearch) {
   MpsoOptions o;
   o.polish = false;
   o.seed = 1;
-  const MpsoSolution a = SolveMpsoWithHistory(sim.problem, o);
+  const Solution<MpsoSummary> a = SolveMpso(sim.problem, o);
   o.seed = 2;
-  const MpsoSolution b = SolveMpsoWithHistory(sim.problem, o);
-  ASSERT_TRUE(a.result.ok() && b.result.ok());
-  EXPECT_NE(a.history, b.history);
-  EXPECT_FALSE(BitIdentical(a.result.X, b.result.X));
+  const Solution<MpsoSummary> b = SolveMpso(sim.problem, o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_NE(a.summary.history, b.summary.history);
+  EXPECT_FALSE(BitIdentical(a.X, b.X));
 }
 
 TEST(Mpso, ReportsHistoryAndCounts) {
@@ -134,18 +135,19 @@ TEST(Mpso, ReportsHistoryAndCounts) {
   MpsoOptions o;
   o.swarm_size = 17;
   o.max_iterations = 123;
-  const MpsoSolution s = SolveMpsoWithHistory(sim.problem, o);
-  ASSERT_TRUE(s.result.ok()) << s.result.message;
-  const auto& info = s.result.info;
-  ASSERT_EQ(static_cast<double>(s.history.size()), info.at("iterations"));
-  EXPECT_LE(info.at("iterations"), 123);
-  for (size_t k = 1; k < s.history.size(); ++k) EXPECT_LE(s.history[k], s.history[k - 1]);
-  EXPECT_GE(info.at("swarm_fitness"), s.history.back());  // the answer's swarm
-  EXPECT_GE(info.at("swarms_at_best"), 1.0);
-  EXPECT_LE(info.at("swarms_at_best"), o.num_swarms);
-  EXPECT_GE(info.at("evaluations"), 17 * info.at("iterations"));
-  EXPECT_LE(info.at("final_fitness"), info.at("swarm_fitness") * (1 + 1e-9));
-  EXPECT_GT(info.at("final_fitness"), 0.0);
+  const Solution<MpsoSummary> s = SolveMpso(sim.problem, o);
+  ASSERT_TRUE(s.ok()) << s.message;
+  const MpsoSummary& info = s.summary;
+  const std::vector<double>& history = info.history;
+  ASSERT_EQ(static_cast<int>(history.size()), info.iterations);
+  EXPECT_LE(info.iterations, 123);
+  for (size_t k = 1; k < history.size(); ++k) EXPECT_LE(history[k], history[k - 1]);
+  EXPECT_GE(info.swarm_fitness, history.back());  // the answer's swarm
+  EXPECT_GE(info.swarms_at_best, 1);
+  EXPECT_LE(info.swarms_at_best, o.num_swarms);
+  EXPECT_GE(info.evaluations, 17 * info.iterations);
+  EXPECT_LE(info.final_fitness, info.swarm_fitness * (1 + 1e-9));
+  EXPECT_GT(info.final_fitness, 0.0);
 }
 
 TEST(Mpso, StopsOnStagnation) {
@@ -154,10 +156,10 @@ TEST(Mpso, StopsOnStagnation) {
   o.max_iterations = 5000;
   o.stagnation_iterations = 20;
   o.stagnation_tolerance = 1e-3;
-  const CalibrationResult r = SolveMpso(sim.problem, o);
+  const auto r = SolveMpso(sim.problem, o);
   ASSERT_TRUE(r.ok()) << r.message;
-  EXPECT_EQ(r.info.at("stopped_on_stagnation"), 1.0);
-  EXPECT_LT(r.info.at("iterations"), 5000);
+  EXPECT_TRUE(r.summary.stopped_on_stagnation);
+  EXPECT_LT(r.summary.iterations, 5000);
 }
 
 // With the noise model, mu1 and mu2 make f the chi-square of the residuals:
@@ -166,11 +168,11 @@ TEST(Mpso, NoiseModelWeightsMakeTheFitnessAChiSquare) {
   const int n = 40;
   const Simulation sim = PaperData(n, NoiseCase::kOnBoth, 38, NoiseDistribution::kGaussian);
   ASSERT_TRUE(sim.problem.noise.has_value());
-  const CalibrationResult r = SolveMpso(sim.problem);
+  const auto r = SolveMpso(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
   const double expected = 12.0 * n - 12.0;
-  EXPECT_GT(r.info.at("final_fitness"), 0.7 * expected);
-  EXPECT_LT(r.info.at("final_fitness"), 1.3 * expected);
+  EXPECT_GT(r.summary.final_fitness, 0.7 * expected);
+  EXPECT_LT(r.summary.final_fitness, 1.3 * expected);
 }
 
 // Without a model, f is (16) with mu1 = 1, mu2 = 1 / L0^2, computed here
@@ -203,10 +205,10 @@ TEST(Mpso, DerivedRangesContainTheTruth) {
     for (const Robot& robot : {Puma560(), Ur5()}) {
       const Simulation sim =
           PaperData(6, NoiseCase::kOnBoth, seed, NoiseDistribution::kUniform, robot);
-      const CalibrationResult r = SolveMpso(sim.problem);
+      const auto r = SolveMpso(sim.problem);
       ASSERT_TRUE(r.ok()) << r.message;
-      EXPECT_GT(r.info.at("range_tx"), sim.X_true.translation.norm());
-      EXPECT_GT(r.info.at("range_tz"), sim.Z_true.translation.norm());
+      EXPECT_GT(r.summary.range_tx, sim.X_true.translation.norm());
+      EXPECT_GT(r.summary.range_tz, sim.Z_true.translation.norm());
     }
   }
 }
@@ -218,7 +220,7 @@ TEST(Mpso, HonoursTranslationRangesThatExcludeTheTruth) {
   o.range_tX = MpsoBox::Cube(-30.0, 30.0);
   // t_Z of the truth is (164.2, 301.6, -962.8) mm: z is outside [-1000, -970].
   o.range_tZ = MpsoBox{Eigen::Vector3d(100, 250, -1000), Eigen::Vector3d(200, 350, -970)};
-  const CalibrationResult r = SolveMpso(sim.problem, o);
+  const auto r = SolveMpso(sim.problem, o);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LE(r.X.translation.cwiseAbs().maxCoeff(), 30.0);
   EXPECT_GE(r.X.translation.z(), 29.9);  // pressed against the wall nearest the truth
@@ -227,25 +229,25 @@ TEST(Mpso, HonoursTranslationRangesThatExcludeTheTruth) {
   // Boxes that contain the truth give it back.
   o.range_tX = MpsoBox::Cube(-100.0, 100.0);
   o.range_tZ = MpsoBox{Eigen::Vector3d(100, 250, -1000), Eigen::Vector3d(200, 350, -900)};
-  const CalibrationResult inside = SolveMpso(sim.problem, o);
+  const auto inside = SolveMpso(sim.problem, o);
   ASSERT_TRUE(inside.ok()) << inside.message;
   EXPECT_LT(TranslationError(inside.X, sim.X_true), 1e-3);
-  EXPECT_DOUBLE_EQ(inside.info.at("range_tx"), 100.0);
+  EXPECT_DOUBLE_EQ(inside.summary.range_tx, 100.0);
 }
 
 TEST(Mpso, PolishFromTheTruthStaysThere) {
   const Simulation sim = PaperData(10, NoiseCase::kNone, 41);
-  const CalibrationResult r = PolishMpso(sim.problem, sim.X_true, sim.Z_true);
+  const auto r = PolishMpso(sim.problem, sim.X_true, sim.Z_true);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-9);
   EXPECT_LT(TranslationError(r.Z, sim.Z_true), 1e-7);
-  EXPECT_LT(r.info.at("final_fitness"), 1e-20);
+  EXPECT_LT(r.summary.final_fitness, 1e-20);
 }
 
 TEST(Mpso, BadOptionsAreCleanErrors) {
   const Simulation sim = PaperData(10, NoiseCase::kOnBoth, 42);
   const auto expect_invalid = [&](const MpsoOptions& o, const std::string& word) {
-    const CalibrationResult r = SolveMpso(sim.problem, o);
+    const auto r = SolveMpso(sim.problem, o);
     EXPECT_EQ(r.status, Status::kInvalidOptions) << word;
     EXPECT_NE(r.message.find(word), std::string::npos) << r.message;
     SolverOptions so;

@@ -13,9 +13,7 @@
 // for the poses it is given, and its base2world, gripper2cam are then our
 // X, Z). Not on the inverted poses A_i^-1, B_i^-1, where OpenCV's frame names
 // would put them: their translations -R_A^T t_A carry the rotation noise
-// times |t_A|, which on the paper's Gaussian simulation (case 4, n = 10,
-// seeds 1..200) takes the mean paper error from 3.5x to 18x the mean
-// Cramer-Rao bound (shah_test.cc).
+// times |t_A|, several times worse (shah_test.cc, README).
 //  1. Rotations. R_Z = R_A,i R_X R_B,i^T for every pair, so with row-major
 //     vec (kronecker_system.h), vec(R_Z) = (R_A,i (x) R_B,i) vec(R_X), and
 //         K = sum_i R_A,i (x) R_B,i    maps vec(R_X) to n vec(R_Z)
@@ -24,12 +22,10 @@
 //     from the eigenvectors of the 9 x 9 K^T K, which agrees with OpenCV's
 //     SVD of K to ~1e-14) gives vec(R_X) ~ v_1 and vec(R_Z) ~ u_1 up to scale
 //     and sign.
-//  2. Orthonormalization, as Shah and OpenCV: each 3x3 block M is scaled by
-//     sign(det M) (Shah also scales it to unit determinant, which does not
-//     change the projection), then projected onto SO(3) (ProjectToSO3: SVD,
-//     U V^T, det +1; the same polar factor OpenCV's normalizeRotation takes).
-//  3. Translations by linear least squares over equation (4) given R_Z:
-//         sum_i || R_A,i t_X + t_A,i - R_Z t_B,i - t_Z ||^2.
+//  2. Orthonormalization, as Shah and OpenCV (numerics/orthonormalize.h):
+//     each 3x3 block M is scaled by sign(det M), then projected onto SO(3).
+//  3. Translations by linear least squares over equation (4) given R_Z
+//     (numerics/translations.h).
 // The 9 x 9 matrix K and the 6 x 6 normal equations of step 3 are
 // accumulated in one pass (O(n) time, O(1) memory); no 3n x 6 matrix.
 //
@@ -48,9 +44,10 @@
 #define AXZB_SOLVERS_SHAH_H_
 
 #include <string>
+#include <vector>
 
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 
 namespace axzb {
 
@@ -64,9 +61,15 @@ struct ShahOptions {
   bool IsValid(std::string* error) const;
 };
 
-// info keys: "top_singular_value" and "second_singular_value" of K / n
-// (1 and below 1 on exact, observable data).
-CalibrationResult SolveShah(const Problem& problem, const ShahOptions& options = {});
+struct ShahSummary {
+  // The two largest singular values of K / n (1 and below 1 on exact,
+  // observable data).
+  double top_singular_value = 0.0;
+  double second_singular_value = 0.0;
+  std::vector<SummaryField> Fields() const;
+};
+
+Solution<ShahSummary> SolveShah(const Problem& problem, const ShahOptions& options = {});
 
 }  // namespace axzb
 

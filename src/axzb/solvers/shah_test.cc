@@ -29,14 +29,14 @@ Eigen::Matrix3d Unvec(const Eigen::Matrix<double, 9, 1>& v) {
 TEST(Shah, FullDoublePrecisionOnExactData) {
   for (int n : {3, 10, 1000}) {
     const Simulation sim = PaperData(n, NoiseCase::kNone, 21);
-    const CalibrationResult r = SolveShah(sim.problem);
+    const auto r = SolveShah(sim.problem);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-11) << n;
     EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-11) << n;
     EXPECT_LT(TranslationError(r.X, sim.X_true), 1e-10) << n;
     EXPECT_LT(TranslationError(r.Z, sim.Z_true), 1e-10) << n;
-    EXPECT_NEAR(r.info.at("top_singular_value"), 1.0, 1e-12) << n;
-    EXPECT_LT(r.info.at("second_singular_value"), 0.99) << n;
+    EXPECT_NEAR(r.summary.top_singular_value, 1.0, 1e-12) << n;
+    EXPECT_LT(r.summary.second_singular_value, 0.99) << n;
   }
 }
 
@@ -56,7 +56,7 @@ TEST(Shah, RotationsAreTheOrthonormalizedTopSingularPair) {
   const Eigen::Matrix3d M_Z = Unvec(svd.matrixU().col(0));
   const Eigen::Matrix3d R_X = ProjectToSO3(M_X.determinant() > 0 ? M_X : -M_X);
   const Eigen::Matrix3d R_Z = ProjectToSO3(M_Z.determinant() > 0 ? M_Z : -M_Z);
-  const CalibrationResult r = SolveShah(sim.problem);
+  const auto r = SolveShah(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT(RotationAngle(R_X, r.X.rotation), 1e-13);
   EXPECT_LT(RotationAngle(R_Z, r.Z.rotation), 1e-13);
@@ -68,7 +68,7 @@ TEST(Shah, RotationsAreTheOrthonormalizedTopSingularPair) {
 // its X and X as its Z) gives other translations under noise.
 TEST(Shah, TranslationsSolveEquationFour) {
   const Simulation sim = PaperData(15, NoiseCase::kOnBoth, 6);
-  const CalibrationResult r = SolveShah(sim.problem);
+  const auto r = SolveShah(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
   const int n = static_cast<int>(sim.problem.pairs.size());
   Eigen::MatrixXd C(3 * n, 6);
@@ -85,7 +85,7 @@ TEST(Shah, TranslationsSolveEquationFour) {
   const double scale = CharacteristicLength(sim.problem.pairs);
   EXPECT_LT((t.head<3>() - r.X.translation).norm(), 1e-12 * scale);
   EXPECT_LT((t.tail<3>() - r.Z.translation).norm(), 1e-12 * scale);
-  const CalibrationResult q = SolveShah(inverted);
+  const auto q = SolveShah(inverted);
   ASSERT_TRUE(q.ok()) << q.message;
   EXPECT_GT(TranslationError(q.Z, r.X), 0.1);  // mm; here 2.6
 }
@@ -106,7 +106,7 @@ TEST(Shah, RejectsHalfTurnsAboutThreePerpendicularAxes) {
                    Eigen::Vector3d(300.0 + 20 * i, -100.0 + 7 * i * i, 400.0 - 30 * i));
     problem.pairs.push_back({Z * B * X.Inverse(), B});
   }
-  const CalibrationResult r = SolveShah(problem);
+  const auto r = SolveShah(problem);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
   EXPECT_NE(r.message.find("not simple"), std::string::npos) << r.message;
 }
@@ -127,7 +127,7 @@ TEST(Shah, RejectsInvalidOptions) {
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("min_relative_gap"), std::string::npos);
-  const CalibrationResult r = SolveShah(PaperData(5, NoiseCase::kNone).problem, o);
+  const auto r = SolveShah(PaperData(5, NoiseCase::kNone).problem, o);
   EXPECT_EQ(r.status, Status::kInvalidOptions);
 }
 

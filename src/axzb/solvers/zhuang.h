@@ -30,7 +30,7 @@
 //     a 4.6 degree error. x and y are unit quaternions, so R_X and R_Z are
 //     rotations to rounding: no SO(3) projection is needed.
 //  3. Translations by linear least squares given R_Z (equation (4) of
-//     SPEC.md): R_Ai t_X - t_Z = R_Z t_Bi - t_Ai, see SolveTranslations.
+//     SPEC.md; numerics/translations.h).
 //
 // The published singularity: (Z1) and (Z2) divide by a0_i = cos(theta_i / 2),
 // so a pair whose A_i has rotation angle theta_i = pi is rejected with
@@ -42,20 +42,12 @@
 // On noisy data the division is the method's weakness: the least squares
 // weighs pair i by 1 / a0_i^2 and the pairs nearest a half-turn, whose a0_i
 // is itself noisy, dominate; the smallest a0_i shrinks as pairs are added,
-// so the error does not fall with n. On the paper's simulation (noise case
-// 4, 100 seeds) the mean error of R_Z is 0.59, 0.74 and 1.3 degrees at n =
-// 10, 20, 40 (`dornaika`: 0.22, 0.15, 0.11). Kept as published, for the
-// paper's comparison.
+// so the error does not fall with n (README, "Results"). Kept as published,
+// for the paper's comparison.
 //
-// Signs: a_i x = y b_i holds only for one sign of each b_i relative to a_i
-// (q and -q are the same rotation), which the paper does not discuss. We
-// take a0_i > 0 and choose the sign of b_i from the data: the relative
-// rotations R_Aj^T R_Ai and R_Bj^T R_Bi are conjugate (by R_X), so their
-// quaternions have equal scalar parts a_j . a_i = b_j . b_i for consistent
-// signs. Each sign is fixed from a station whose relative rotation to it is
-// at most 120 degrees (|a_j . a_i| >= 0.5), far from the half-turns where the
-// test is undecided; only when no such station exists is the best available
-// one used (ConsistentQuaternions). Expected O(n) time.
+// Signs: a_i x = y b_i holds only for one sign of each b_i relative to a_i,
+// which the paper does not discuss; they are chosen from the data
+// (solvers/internal/quaternions.h).
 //
 // Minimum data: 3 pairs whose relative rotations are about at least two axes
 // (CheckObservable). Units: rotations come from rotations alone and the
@@ -64,15 +56,11 @@
 #ifndef AXZB_SOLVERS_ZHUANG_H_
 #define AXZB_SOLVERS_ZHUANG_H_
 
-#include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-
 #include "axzb/core/problem.h"
-#include "axzb/solvers/result.h"
+#include "axzb/solvers/solution.h"
 
 namespace axzb {
 
@@ -86,30 +74,13 @@ struct ZhuangOptions {
   bool IsValid(std::string* error) const;
 };
 
-// info keys: "min_abs_scalar_a" (min_i |a0_i|, the weakest division) and
-// "scalar_z" (y0).
-CalibrationResult SolveZhuang(const Problem& problem, const ZhuangOptions& options = {});
-
-// The unit quaternions a_i of R_Ai and b_i of R_Bi, with a_i.w() >= 0 and
-// the signs of the b_i chosen so that a_i x = y b_i holds for one (x, y) on
-// exact data (see "Signs" above). Shared with `dornaika`. Pairs must be
-// valid (CheckPairs); rotations are normalized, not projected.
-struct PairQuaternions {
-  std::vector<Eigen::Quaterniond> a;  // of R_Ai = world_from_camera rotations
-  std::vector<Eigen::Quaterniond> b;  // of R_Bi = base_from_flange rotations
+struct ZhuangSummary {
+  double min_abs_scalar_a = 0.0;  // min_i |a0_i|, the weakest division
+  double scalar_z = 0.0;          // y0
+  std::vector<SummaryField> Fields() const;
 };
-PairQuaternions ConsistentQuaternions(const std::vector<PosePair>& pairs);
 
-// Least-squares translations given R_Z: minimizes
-// sum_i ||R_Ai t_X - t_Z - (R_Z t_Bi - t_Ai)||^2 (equation (4) of SPEC.md).
-// std::nullopt when they are not determined (all relative rotations of A
-// about one axis, or none). Shared with `dornaika`.
-struct Translations {
-  Eigen::Vector3d t_X;  // camera_from_flange translation
-  Eigen::Vector3d t_Z;  // world_from_base translation
-};
-std::optional<Translations> SolveTranslations(const std::vector<PosePair>& pairs,
-                                              const Eigen::Matrix3d& R_Z);
+Solution<ZhuangSummary> SolveZhuang(const Problem& problem, const ZhuangOptions& options = {});
 
 }  // namespace axzb
 

@@ -26,7 +26,7 @@ Simulation WithARotationOfAngle(double angle, size_t k) {
 
 TEST(Zhuang, RejectsAnARotationOfAngleExactlyPiNamingThePair) {
   const Simulation sim = WithARotationOfAngle(kPi, 4);
-  const CalibrationResult r = SolveZhuang(sim.problem);
+  const auto r = SolveZhuang(sim.problem);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
   EXPECT_NE(r.message.find("pairs[4].A"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("angle is pi"), std::string::npos) << r.message;
@@ -34,9 +34,9 @@ TEST(Zhuang, RejectsAnARotationOfAngleExactlyPiNamingThePair) {
 
 TEST(Zhuang, AcceptsAnARotationJustBelowPiAndStaysExact) {
   const Simulation sim = WithARotationOfAngle(kPi - 1e-3, 4);
-  const CalibrationResult r = SolveZhuang(sim.problem);
+  const auto r = SolveZhuang(sim.problem);
   ASSERT_TRUE(r.ok()) << r.message;
-  EXPECT_NEAR(r.info.at("min_abs_scalar_a"), 5e-4, 1e-6);
+  EXPECT_NEAR(r.summary.min_abs_scalar_a, 5e-4, 1e-6);
   EXPECT_LT(RotationErrorDeg(r.X, sim.X_true), 1e-8);
   EXPECT_LT(RotationErrorDeg(r.Z, sim.Z_true), 1e-8);
   EXPECT_LT(TranslationError(r.X, sim.X_true), 1e-7);
@@ -47,7 +47,7 @@ TEST(Zhuang, ToleranceIsAnOption) {
   const Simulation sim = WithARotationOfAngle(kPi - 1e-3, 4);
   ZhuangOptions o;
   o.angle_pi_tolerance_rad = 1e-2;
-  const CalibrationResult r = SolveZhuang(sim.problem, o);
+  const auto r = SolveZhuang(sim.problem, o);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
   EXPECT_NE(r.message.find("pairs[4].A"), std::string::npos) << r.message;
   o.angle_pi_tolerance_rad = -1.0;
@@ -62,61 +62,13 @@ TEST(Zhuang, RejectsAHalfTurnZWhereDornaikaIsExact) {
   o.noise_case = NoiseCase::kNone;
   o.Z = Rigid3(ExpSO3(kPi * Eigen::Vector3d(0.6, 0.0, 0.8)), Eigen::Vector3d(100.0, 300.0, -900.0));
   const Simulation sim = Simulate(o);
-  const CalibrationResult r = SolveZhuang(sim.problem);
+  const auto r = SolveZhuang(sim.problem);
   EXPECT_EQ(r.status, Status::kDegenerate) << r.message;
   EXPECT_NE(r.message.find("angle of Z is pi"), std::string::npos) << r.message;
-  const CalibrationResult d = SolveDornaika(sim.problem);
+  const auto d = SolveDornaika(sim.problem);
   ASSERT_TRUE(d.ok()) << d.message;
   EXPECT_LT(RotationErrorDeg(d.Z, sim.Z_true), 1e-9);
   EXPECT_LT(RotationErrorDeg(d.X, sim.X_true), 1e-9);
-}
-
-// On exact data a_i x = s y b_i with one sign s for every pair.
-TEST(ZhuangQuaternions, SignsAreConsistentAcrossPairs) {
-  const Simulation sim = PaperData(40, NoiseCase::kNone, 13);
-  const PairQuaternions q = ConsistentQuaternions(sim.problem.pairs);
-  const Eigen::Quaterniond x(sim.X_true.rotation), y(sim.Z_true.rotation);
-  const double s = (q.a[0] * x).coeffs().dot((y * q.b[0]).coeffs()) > 0.0 ? 1.0 : -1.0;
-  for (size_t i = 0; i < q.a.size(); ++i) {
-    EXPECT_GE(q.a[i].w(), 0.0);
-    EXPECT_LT(((q.a[i] * x).coeffs() - s * (y * q.b[i]).coeffs()).norm(), 1e-12) << i;
-  }
-}
-
-// Three stations 150 degrees apart: no partner passes the reliability
-// threshold, so the best available edges decide.
-TEST(ZhuangQuaternions, SignsAreConsistentWithoutAReliablePartner) {
-  const Rigid3 X = PaperX(), Z = PaperZ();
-  const double angle = 150.0 * kRadPerDeg;
-  std::vector<PosePair> pairs;
-  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0),
-                                      Eigen::Vector3d(0, 1, 0)}) {
-    const Rigid3 A(ExpSO3((pairs.empty() ? 0.0 : angle) * axis),
-                   Eigen::Vector3d(100.0, -50.0 * pairs.size(), 700.0));
-    pairs.push_back({A, Z.Inverse() * A * X});
-  }
-  const PairQuaternions q = ConsistentQuaternions(pairs);
-  const Eigen::Quaterniond x(X.rotation), y(Z.rotation);
-  const double s = (q.a[0] * x).coeffs().dot((y * q.b[0]).coeffs()) > 0.0 ? 1.0 : -1.0;
-  for (size_t i = 0; i < q.a.size(); ++i) {
-    EXPECT_LT(((q.a[i] * x).coeffs() - s * (y * q.b[i]).coeffs()).norm(), 1e-12) << i;
-  }
-  Problem p;
-  p.pairs = pairs;
-  const CalibrationResult r = SolveZhuang(p);
-  ASSERT_TRUE(r.ok()) << r.message;
-  EXPECT_LT(RotationErrorDeg(r.X, X), 1e-9);
-  EXPECT_LT(RotationErrorDeg(r.Z, Z), 1e-9);
-}
-
-TEST(ZhuangTranslations, ExactGivenTheTrueRotation) {
-  const Simulation sim = PaperData(6, NoiseCase::kNone, 2);
-  const std::optional<Translations> t = SolveTranslations(sim.problem.pairs, sim.Z_true.rotation);
-  ASSERT_TRUE(t.has_value());
-  EXPECT_LT((t->t_X - sim.X_true.translation).norm(), 1e-9);
-  EXPECT_LT((t->t_Z - sim.Z_true.translation).norm(), 1e-9);
-  EXPECT_FALSE(SolveTranslations(testing::SingleAxisPairs(5), sim.Z_true.rotation).has_value());
-  EXPECT_FALSE(SolveTranslations({}, sim.Z_true.rotation).has_value());
 }
 
 // The quaternion method is a sound estimator, but on the paper's simulation
@@ -127,8 +79,8 @@ TEST(Zhuang, NoisyAccuracyIsSaneAndBelowKronecker) {
   const int trials = 30;
   for (uint64_t seed = 1; seed <= trials; ++seed) {
     const Simulation sim = PaperData(10, NoiseCase::kOnBoth, seed);
-    const CalibrationResult r = SolveZhuang(sim.problem);
-    const CalibrationResult k = SolveKronecker(sim.problem);
+    const auto r = SolveZhuang(sim.problem);
+    const auto k = SolveKronecker(sim.problem);
     ASSERT_TRUE(r.ok() && k.ok()) << r.message << k.message;
     const TruthError e = CompareToTruth(r.X, r.Z, sim.X_true, sim.Z_true);
     EXPECT_LT(e.rot_err_x_deg, 3.0) << seed;

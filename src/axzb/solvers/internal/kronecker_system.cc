@@ -1,6 +1,8 @@
 #include "axzb/solvers/internal/kronecker_system.h"
 
-#include <Eigen/Cholesky>
+#include <algorithm>
+
+#include "axzb/numerics/vec.h"
 
 namespace axzb {
 
@@ -30,21 +32,15 @@ void KroneckerNormalEquations::Add(const PosePair& pair) {
   const Eigen::Matrix3d& Rb = pair.B.rotation;
   const Eigen::Vector3d& ta = pair.A.translation;
   const Eigen::Vector3d& tb = pair.B.translation;
-  ++n_;
+  translations_.Add(pair);
   ta_ta_ += ta.squaredNorm();
   ta_tb_.noalias() += ta * tb.transpose();
-  rat_ta_.noalias() += Ra.transpose() * ta;
-  ta_ += ta;
-  tb_ += tb;
-  ra_ += Ra;
-  rat_ra_.noalias() += Ra.transpose() * Ra;
   rb_rbt_.noalias() += Rb * Rb.transpose();
   tb_tbt_.noalias() += tb * tb.transpose();
   // (R_A^T (x) R_B^T)((i,k),(j,l)) = R_A(j,i) R_B(l,k).
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       kron_rat_rbt_.block<3, 3>(3 * i, 3 * j).noalias() += Ra(j, i) * Rb.transpose();
-      kron_ra_tb_.block<3, 1>(3 * i, j).noalias() += Ra(i, j) * tb;
     }
   }
 }
@@ -57,7 +53,7 @@ Eigen::Matrix<double, kKronCols, kKronCols> KroneckerNormalEquations::RotationRo
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       // (sum R_A^T R_A) (x) I3 and I3 (x) sum R_B R_B^T.
-      M.block<3, 3>(kKronColRx + 3 * i, kKronColRx + 3 * j) = rat_ra_(i, j) * I;
+      M.block<3, 3>(kKronColRx + 3 * i, kKronColRx + 3 * j) = translations_.sum_RtR_A()(i, j) * I;
     }
     M.block<3, 3>(kKronColRz + 3 * i, kKronColRz + 3 * i) = rb_rbt_;
   }
@@ -70,19 +66,20 @@ Eigen::Matrix<double, kKronCols, kKronCols> KroneckerNormalEquations::Translatio
   // Upper triangle first, mirrored at the end.
   Eigen::Matrix<double, kKronCols, kKronCols> M =
       Eigen::Matrix<double, kKronCols, kKronCols>::Zero();
+  const TranslationNormalEquations& t = translations_;
   M(kKronColB, kKronColB) = ta_ta_;
   for (int i = 0; i < 3; ++i) {
     for (int k = 0; k < 3; ++k) M(kKronColB, kKronColRz + 3 * i + k) = -ta_tb_(i, k);
     // I3 (x) sum t_B t_B^T and I3 (x) sum t_B.
     M.block<3, 3>(kKronColRz + 3 * i, kKronColRz + 3 * i) = tb_tbt_;
-    M.block<3, 1>(kKronColRz + 3 * i, kKronColTz + i) = tb_;
+    M.block<3, 1>(kKronColRz + 3 * i, kKronColTz + i) = t.sum_t_B();
   }
-  M.block<1, 3>(kKronColB, kKronColTx) = rat_ta_.transpose();
-  M.block<1, 3>(kKronColB, kKronColTz) = -ta_.transpose();
-  M.block<9, 3>(kKronColRz, kKronColTx) = -kron_ra_tb_;
-  M.block<3, 3>(kKronColTx, kKronColTx) = rat_ra_;
-  M.block<3, 3>(kKronColTx, kKronColTz) = -ra_.transpose();
-  M.block<3, 3>(kKronColTz, kKronColTz) = n_ * Eigen::Matrix3d::Identity();
+  M.block<1, 3>(kKronColB, kKronColTx) = t.sum_Rt_t_A().transpose();
+  M.block<1, 3>(kKronColB, kKronColTz) = -t.sum_t_A().transpose();
+  M.block<9, 3>(kKronColRz, kKronColTx) = -t.sum_R_A_kron_t_B();
+  M.block<3, 3>(kKronColTx, kKronColTx) = t.sum_RtR_A();
+  M.block<3, 3>(kKronColTx, kKronColTz) = -t.sum_R_A().transpose();
+  M.block<3, 3>(kKronColTz, kKronColTz) = t.num_pairs() * Eigen::Matrix3d::Identity();
   return M.selfadjointView<Eigen::Upper>();
 }
 
@@ -90,24 +87,25 @@ Eigen::Matrix<double, kKronCols, kKronCols> KroneckerNormalEquations::Matrix() c
   return RotationRows() + TranslationRows();
 }
 
-bool KroneckerNormalEquations::SolveTranslations(
-    const Eigen::Matrix3d& R_Z, Eigen::Matrix<double, 6, 1>* t_xz) const {
-  Eigen::Matrix<double, 6, 6> N;
-  N << rat_ra_, -ra_.transpose(), -ra_, n_ * Eigen::Matrix3d::Identity();
-  Eigen::Matrix<double, 9, 1> vec_rz;
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) vec_rz(3 * i + k) = R_Z(i, k);
-  }
-  Eigen::Matrix<double, 6, 1> rhs;
-  rhs.head<3>() = kron_ra_tb_.transpose() * vec_rz - rat_ta_;  // sum R_A^T (R_Z t_B - t_A)
-  rhs.tail<3>() = ta_ - R_Z * tb_;                             // -sum (R_Z t_B - t_A)
-  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(N);
-  if (ldlt.info() != Eigen::Success) return false;
-  // Singular when every R_A is the same: then N has a 3-dim null space.
-  const Eigen::VectorXd d = ldlt.vectorD().cwiseAbs();
-  if (d.minCoeff() <= 1e-12 * d.maxCoeff()) return false;
-  *t_xz = ldlt.solve(rhs);
-  return true;
+Eigen::Matrix<double, kKronCols, 1> StackUnknowns(const Rigid3& X, const Rigid3& Z) {
+  Eigen::Matrix<double, kKronCols, 1> y;
+  y(kKronColB) = 1.0;
+  y.segment<9>(kKronColRx) = RowMajorVec(X.rotation);
+  y.segment<9>(kKronColRz) = RowMajorVec(Z.rotation);
+  y.segment<3>(kKronColTx) = X.translation;
+  y.segment<3>(kKronColTz) = Z.translation;
+  return y;
+}
+
+RowNoise RowNoiseAt(const Eigen::Matrix<double, kKronCols, kKronCols>& rotation_rows,
+                    const Eigen::Matrix<double, kKronCols, kKronCols>& translation_rows,
+                    int num_pairs, const Rigid3& X, const Rigid3& Z) {
+  const Eigen::Matrix<double, kKronCols, 1> y = StackUnknowns(X, Z);
+  const double n = static_cast<double>(num_pairs);
+  RowNoise row;
+  row.rotation = std::max(0.0, y.dot(rotation_rows * y)) / (9.0 * n);
+  row.translation = std::max(0.0, y.dot(translation_rows * y)) / (3.0 * n);
+  return row;
 }
 
 }  // namespace axzb

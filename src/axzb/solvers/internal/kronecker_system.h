@@ -1,8 +1,7 @@
-// The linear system of equation (10) of the paper, shared by `kronecker` and
-// `kronecker-paper`.
+// The linear system of equation (10) of the paper, shared by `kronecker`,
+// `kronecker-paper`, `li` and `mpso`.
 //
-// Row-major vectorization vec(M) = [m11, m12, m13, m21, ...]^T, with
-// vec(A B C) = (A (x) C^T) vec(B). Applied to R_A R_X = R_Z R_B and
+// With the row-major vec of numerics/vec.h, applied to R_A R_X = R_Z R_B and
 // R_A t_X + t_A = R_Z t_B + t_Z, one pair gives 12 equations in the 24
 // unknowns y = [vec(R_X); vec(R_Z); t_X; t_Z]:
 //
@@ -20,6 +19,9 @@
 #include <Eigen/Core>
 
 #include "axzb/core/problem.h"
+#include "axzb/core/rigid3.h"
+#include "axzb/model/noise.h"
+#include "axzb/numerics/translations.h"
 
 namespace axzb {
 
@@ -38,12 +40,13 @@ Eigen::Matrix<double, 12, kKronCols> KroneckerRows(const PosePair& pair);
 // structure (about 200 multiply-adds a pair, O(1) memory), instead of
 // forming the 12n x 25 matrix. The rotation rows (top 9) and translation
 // rows (bottom 3) are kept apart, so that any relative weighting of the two
-// can be applied afterwards; and what the translation re-solve needs is kept
-// too, so that one pass over the data suffices.
+// can be applied afterwards; the translation rows hold the normal equations
+// of the translation solve (numerics/translations.h), so one pass over the
+// data suffices for both.
 class KroneckerNormalEquations {
  public:
   void Add(const PosePair& pair);
-  int num_pairs() const { return n_; }
+  int num_pairs() const { return translations_.num_pairs(); }
 
   // The symmetric 25 x 25 matrix D^T D = RotationRows() + TranslationRows().
   Eigen::Matrix<double, kKronCols, kKronCols> Matrix() const;
@@ -51,29 +54,29 @@ class KroneckerNormalEquations {
   Eigen::Matrix<double, kKronCols, kKronCols> RotationRows() const;
   Eigen::Matrix<double, kKronCols, kKronCols> TranslationRows() const;
 
-  // Least-squares translations given rotations: minimizes
-  // sum_i ||R_A t_X - t_Z - (R_Z t_B - t_A)||^2 over (t_X, t_Z), returned
-  // stacked. Returns false when the 6x6 normal matrix is singular (all R_A
-  // equal).
-  bool SolveTranslations(const Eigen::Matrix3d& R_Z,
-                         Eigen::Matrix<double, 6, 1>* t_xz) const;
+  // Least-squares translations given R_Z (numerics/translations.h).
+  const TranslationNormalEquations& translations() const { return translations_; }
 
  private:
-  int n_ = 0;
+  TranslationNormalEquations translations_;
   double ta_ta_ = 0.0;                                          // sum t_A . t_A
   Eigen::Matrix3d ta_tb_ = Eigen::Matrix3d::Zero();             // sum t_A t_B^T
-  Eigen::Vector3d rat_ta_ = Eigen::Vector3d::Zero();            // sum R_A^T t_A
-  Eigen::Vector3d ta_ = Eigen::Vector3d::Zero();                // sum t_A
-  Eigen::Vector3d tb_ = Eigen::Vector3d::Zero();                // sum t_B
-  Eigen::Matrix3d ra_ = Eigen::Matrix3d::Zero();                // sum R_A
-  Eigen::Matrix3d rat_ra_ = Eigen::Matrix3d::Zero();            // sum R_A^T R_A
   Eigen::Matrix3d rb_rbt_ = Eigen::Matrix3d::Zero();            // sum R_B R_B^T
   Eigen::Matrix3d tb_tbt_ = Eigen::Matrix3d::Zero();            // sum t_B t_B^T
   Eigen::Matrix<double, 9, 9> kron_rat_rbt_ =
       Eigen::Matrix<double, 9, 9>::Zero();                      // sum R_A^T (x) R_B^T
-  Eigen::Matrix<double, 9, 3> kron_ra_tb_ =
-      Eigen::Matrix<double, 9, 3>::Zero();                      // sum R_A (x) t_B
 };
+
+// y = [1; vec R_X; vec R_Z; t_X; t_Z] of (X, Z) in the column layout above.
+Eigen::Matrix<double, kKronCols, 1> StackUnknowns(const Rigid3& X, const Rigid3& Z);
+
+// The rows' own noise estimate at (X, Z) (model/noise.h): the mean squared
+// residual per entry of the n pairs' rotation rows, y^T RotationRows() y /
+// (9 n), and of their translation rows, y^T TranslationRows() y / (3 n),
+// y = StackUnknowns(X, Z), from the accumulated normal matrices in O(1).
+RowNoise RowNoiseAt(const Eigen::Matrix<double, kKronCols, kKronCols>& rotation_rows,
+                    const Eigen::Matrix<double, kKronCols, kKronCols>& translation_rows,
+                    int num_pairs, const Rigid3& X, const Rigid3& Z);
 
 }  // namespace axzb
 
