@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "axzb/app/internal/json_util.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/metrics.h"
@@ -22,34 +23,6 @@ namespace {
 
 Check Invalid(const std::string& message) {
   return Check::Fail(Status::kInvalidInput, message);
-}
-
-StatusOr<Eigen::Matrix4d> ParseMatrix4(const json& j, const std::string& where) {
-  StatusOr<Eigen::Matrix4d> out;
-  const std::string shape = where + ": must be a 4x4 array of numbers (row-major, [[r11, r12, r13, t1], ...])";
-  if (!j.is_array() || j.size() != 4) {
-    out.check = Invalid(shape + (j.is_array() ? ", got " + std::to_string(j.size()) + " rows" : ""));
-    return out;
-  }
-  for (int r = 0; r < 4; ++r) {
-    const json& row = j[r];
-    if (!row.is_array() || row.size() != 4) {
-      out.check = Invalid(shape + ", row " + std::to_string(r) +
-                          (row.is_array() ? " has " + std::to_string(row.size()) + " entries"
-                                          : " is not an array"));
-      return out;
-    }
-    for (int c = 0; c < 4; ++c) {
-      if (!row[c].is_number()) {
-        out.check = Invalid(where + "[" + std::to_string(r) + "][" + std::to_string(c) +
-                            "]: must be a number, got " + std::string(row[c].type_name()));
-        return out;
-      }
-      out.value(r, c) = row[c].get<double>();
-    }
-  }
-  out.check = CheckHomogeneous(out.value, where);
-  return out;
 }
 
 StatusOr<NoiseLevel> ParseNoiseLevel(const json& j, const std::string& where) {
@@ -138,13 +111,7 @@ StatusOr<Problem> ParseProblemJson(const std::string& text) {
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    // nlohmann's messages start with "[json.exception.parse_error.101] ".
-    std::string what = e.what();
-    const size_t bracket = what.find("] ");
-    if (what.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
-      what = what.substr(bracket + 2);
-    }
-    out.check = Invalid("malformed JSON: " + what);
+    out.check = Invalid("malformed JSON: " + internal::JsonErrorMessage(e));
     return out;
   }
   if (!doc.is_object()) {
@@ -170,7 +137,7 @@ StatusOr<Problem> ParseProblemJson(const std::string& text) {
         out.check = Invalid(where + ": missing \"" + key + "\"");
         return out;
       }
-      const StatusOr<Eigen::Matrix4d> matrix = ParseMatrix4(*m, where + "." + key);
+      const StatusOr<Eigen::Matrix4d> matrix = internal::ParseMatrix4Json(*m, where + "." + key);
       if (!matrix.ok()) {
         out.check = matrix.check;
         return out;
