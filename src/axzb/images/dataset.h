@@ -25,7 +25,9 @@ struct ImageStation {
 struct ImageDataset {
   CameraSetup setup = CameraSetup::kEyeInHand;
   Target target;
-  // Given intrinsics; absent: calibrated from the same images.
+  // Given intrinsics; absent: calibrated from the same images. A given
+  // camera may have width = height = 0: its image size was not given and is
+  // taken from the images (app/image_dataset_io.h CameraWithImageSize).
   std::optional<CameraModel> camera;
   std::vector<ImageStation> stations;
   // A homography threshold the input format carries (industrial_calibration's

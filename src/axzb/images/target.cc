@@ -69,6 +69,13 @@ std::optional<int> ArucoDictionaryId(const std::string& name) {
   return std::nullopt;
 }
 
+std::optional<std::string> ArucoDictionaryName(int id) {
+  for (const auto& [n, i] : kDictionaries) {
+    if (id == i) return std::string(n);
+  }
+  return std::nullopt;
+}
+
 bool Target::IsValid(std::string* error) const {
   const auto fail = [error](const std::string& m) {
     *error = "target: " + m;

@@ -66,6 +66,10 @@ struct Target {
 // The OpenCV predefined dictionary id of `name` ("DICT_4X4_50" ...
 // "DICT_APRILTAG_36h11"); nullopt when unknown.
 std::optional<int> ArucoDictionaryId(const std::string& name);
+// The inverse: the name of OpenCV's predefined dictionary `id`
+// (cv::aruco::PREDEFINED_DICTIONARY_NAME, 0 = DICT_4X4_50 ... 20 =
+// DICT_APRILTAG_36h11); nullopt when unknown.
+std::optional<std::string> ArucoDictionaryName(int id);
 
 }  // namespace axzb
 
