@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-25}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(parse_fuzzer calibrate_fuzzer)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(parse_fuzzer calibrate_fuzzer dataset_fuzzer)
 
 scripts/build_sanitized.sh "${harnesses[@]}"
 
