@@ -138,6 +138,10 @@ StatusOr<std::string> ReadBoundedFile(const std::string& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (!ec && fs::is_directory(status)) return Fail<std::string>("'" + path + "' is a directory");
+  // A FIFO or a device could block or never end.
+  if (!ec && fs::exists(status) && !fs::is_regular_file(status) && path != "-") {
+    return Fail<std::string>("'" + path + "' is not a regular file");
+  }
   if (!ec && fs::is_regular_file(status)) {
     const uintmax_t size = fs::file_size(path, ec);
     if (!ec && size > kMaxDatasetFileBytes) {
@@ -1062,8 +1066,8 @@ StatusOr<std::vector<cv::Mat>> LoadImages(const ImageDataset& dataset, int threa
       errors[i] = where + ": no such file";
       return;
     }
-    if (fs::is_directory(status)) {
-      errors[i] = where + ": is a directory";
+    if (!fs::is_regular_file(status)) {  // a directory, a FIFO that would block, ...
+      errors[i] = where + (fs::is_directory(status) ? ": is a directory" : ": is not a regular file");
       return;
     }
     try {
@@ -1080,7 +1084,13 @@ StatusOr<std::vector<cv::Mat>> LoadImages(const ImageDataset& dataset, int threa
   workers = std::min(workers, n);
   std::atomic<size_t> next{0};
   const auto work = [&] {
-    for (size_t i = next++; i < n; i = next++) load(i);
+    for (size_t i = next++; i < n; i = next++) {
+      try {
+        load(i);
+      } catch (const std::exception& e) {  // bad_alloc and the like: never out of a thread
+        errors[i] = StationName(dataset, i) + ": " + e.what();
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (size_t w = 1; w < workers; ++w) pool.emplace_back(work);

@@ -1,5 +1,6 @@
 #include "axzb/app/image_dataset_io.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -518,6 +519,9 @@ TEST_F(DatasetIo, MissingUnreadableAndDifferentlySizedImages) {
   fs::create_directories(Path("images/1.png"));
   EXPECT_TRUE(FailsWith(LoadImages(d), {"stations[1]", "is a directory"}));
   fs::remove_all(Path("images/1.png"));
+  ASSERT_EQ(mkfifo(Path("images/1.png").c_str(), 0600), 0);  // would block a reader
+  EXPECT_TRUE(FailsWith(LoadImages(d), {"stations[1]", "is not a regular file"}));
+  fs::remove(Path("images/1.png"));
   WriteImage("images/1.png", 30, 24);
   EXPECT_TRUE(FailsWith(LoadImages(d, 1), {"stations[1]: image 'images/1.png' is 30 x 24 pixels, but "
                                            "stations[0]: image 'images/0.png' is 32 x 24"}));
