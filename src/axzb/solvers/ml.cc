@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include "axzb/core/internal/quaternion.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/uncertainty.h"
@@ -49,24 +50,6 @@ std::optional<MlLoss> StringToMlLoss(const std::string& name) {
 }
 
 namespace {
-
-// d Rotation / d quaternion for Eigen's (x, y, z, w) storage: with a right
-// perturbation R(q + dq) = R(q) Exp(delta), delta = 2 Im(q* (x) dq)
-// = 2 (w dv - dw v - v x dv); the radial direction of dq gives 0, matching
-// the normalization. So d r / d q = (d r / d delta) G.
-Eigen::Matrix<double, 3, 4> QuaternionToTangent(const double* q) {
-  const Eigen::Vector3d v(q[0], q[1], q[2]);
-  const double w = q[3];
-  Eigen::Matrix<double, 3, 4> G;
-  G.leftCols<3>() = 2.0 * (w * Eigen::Matrix3d::Identity() - Hat(v));
-  G.col(3) = -2.0 * v;
-  return G;
-}
-
-Rigid3 ToRigid(const double* q, const double* t) {
-  const Eigen::Quaterniond quat = Eigen::Map<const Eigen::Quaterniond>(q).normalized();
-  return Rigid3(quat.toRotationMatrix(), Eigen::Map<const Eigen::Vector3d>(t));
-}
 
 // The whitened residuals L_i^-1 e_i of all pairs (ML), as one Ceres
 // residual block of 6n rows: X and Z are converted once per evaluation and
