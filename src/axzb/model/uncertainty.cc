@@ -8,6 +8,7 @@
 
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
+#include "axzb/model/internal/information.h"
 
 namespace axzb {
 
@@ -143,19 +144,14 @@ StatusOr<Uncertainty> FirstOrderCovariance(const std::vector<PosePair>& pairs,
     out.check = check;
     return out;
   }
-  const Eigen::Matrix<double, 12, 12> F = InformationMatrix(pairs, X, Z, noise);
-  // Singular F, judged scale-free: the data do not determine X and Z.
-  const Eigen::Matrix<double, 12, 1> d = F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::Matrix<double, 12, 12> Fn = d.asDiagonal() * F * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(Fn, Eigen::EigenvaluesOnly);
-  if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(11))) {
+  const StatusOr<Eigen::Matrix<double, 12, 12>> C =
+      InvertInformation(InformationMatrix(pairs, X, Z, noise));
+  if (!C.ok()) {
     out.check = Check::Fail(Status::kDegenerate,
                             "the data do not determine X and Z (singular information matrix)");
     return out;
   }
-  const Eigen::Matrix<double, 12, 12> Cn = Fn.ldlt().solve(Eigen::Matrix<double, 12, 12>::Identity());
-  out.value.covariance = d.asDiagonal() * Cn * d.asDiagonal();
-  out.value.covariance = 0.5 * (out.value.covariance + out.value.covariance.transpose()).eval();
+  out.value.covariance = C.value;
   return out;
 }
 
