@@ -34,6 +34,7 @@
 #include "axzb/images/refine.h"
 #include "axzb/images/synthetic.h"
 #include "axzb/model/metrics.h"
+#include "axzb/numerics/statistics.h"
 #include "axzb/solvers/ml.h"
 
 namespace {
@@ -127,7 +128,7 @@ int main(int argc, char** argv) {
       for (const StationObservation& st : s.stations) {
         problem.pairs.push_back({PoseA(s.setup, PnP(s, camera, st)), st.base_from_flange});
       }
-      const CalibrationResult start = SolveMl(problem);
+      const Solution<MlSummary> start = SolveMl(problem);
       if (!start.ok()) {
         ++failures;
         std::fprintf(stderr, "start failure: %s\n", start.message.c_str());

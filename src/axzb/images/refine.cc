@@ -14,8 +14,9 @@
 #include "axzb/core/validate.h"
 #include "axzb/images/internal/refine_problem.h"
 #include "axzb/images/internal/reprojection.h"
-#include "axzb/numerics/information.h"
 #include "axzb/model/metrics.h"
+#include "axzb/numerics/information.h"
+#include "axzb/numerics/statistics.h"
 
 namespace axzb {
 
