@@ -36,6 +36,18 @@ std::vector<Eigen::Vector2d> ProjectPoints(const CameraModel& camera,
                                            const Rigid3& camera_from_target,
                                            const std::vector<Eigen::Vector3d>& points);
 
+// The inverse of the projection: for each pixel, the normalized coordinates
+// (x / z, y / z) of the camera-frame ray that ProjectPoints maps onto it.
+// Starts from cv::undistortPoints (OpenCV's fixed-point iteration) and takes
+// Newton steps on cv::projectPoints itself (its Jacobian by forward
+// differences), so the result is exact for OpenCV's model to a reprojection
+// error below 1e-8 px, whatever the distortion. A pixel for which no such
+// ray is found where the projection keeps its orientation (Jacobian
+// determinant > 0; beyond the radius where a strong distortion folds back
+// it does not) gets NaN coordinates.
+std::vector<Eigen::Vector2d> UndistortPoints(const CameraModel& camera,
+                                             const std::vector<Eigen::Vector2d>& pixels);
+
 }  // namespace axzb
 
 #endif  // AXZB_IMAGES_CAMERA_H_
