@@ -26,9 +26,13 @@ add_dependencies(axzb_cli_tests axzb_cli)
 gtest_discover_tests(axzb_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The install prefix holds only public headers, and each compiles alone.
+# The image layer's headers take cv::Mat: OpenCV's include folders too
+# ('|'-separated, a list would split the argument).
 get_target_property(AXZB_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+string(REPLACE ";" "|" AXZB_OPENCV_INCLUDE "${OpenCV_INCLUDE_DIRS}")
 add_test(NAME Install.PublicHeadersCompileAlone
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_headers_prefix
           -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INCLUDE=${AXZB_EIGEN_INCLUDE}
+          -DOPENCV_INCLUDE=${AXZB_OPENCV_INCLUDE}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_headers_test.cmake)

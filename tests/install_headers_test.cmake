@@ -1,8 +1,8 @@
 # CTest script: installs the build tree into a fresh prefix, then checks that
 # the prefix holds only public headers (no internal/ or numerics/ folder) and
 # that every installed header compiles on its own with only the prefix and
-# Eigen on the include path.
-#   cmake -DBUILD_DIR=... -DPREFIX=... -DCXX=... -DEIGEN_INCLUDE=... -P install_headers_test.cmake
+# Eigen (and OpenCV, for the image layer) on the include path.
+#   cmake -DBUILD_DIR=... -DPREFIX=... -DCXX=... -DEIGEN_INCLUDE=... [-DOPENCV_INCLUDE=a|b] -P install_headers_test.cmake
 file(REMOVE_RECURSE ${PREFIX})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX}
                 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
@@ -23,6 +23,12 @@ endforeach()
 # Two compilers at a time (the commands of one execute_process run
 # concurrently), each header in its own translation unit.
 set(flags -std=c++17 -fsyntax-only -x c++ -I${PREFIX}/include -I${EIGEN_INCLUDE})
+if(OPENCV_INCLUDE)
+  string(REPLACE "|" ";" opencv_dirs "${OPENCV_INCLUDE}")
+  foreach(dir ${opencv_dirs})
+    list(APPEND flags -I${dir})
+  endforeach()
+endif()
 while(headers)
   list(POP_FRONT headers first)
   set(batch ${first})
