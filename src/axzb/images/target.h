@@ -6,7 +6,13 @@
 // detect.h):
 //  - kChessboard: `cols` x `rows` inner corners, OpenCV's patternSize
 //    (cols, rows); point k (as findChessboardCorners orders them) at
-//    (square (k mod cols), square (k div cols), 0).
+//    (square (k mod cols), square (k div cols), 0). The board has
+//    (cols + 1) x (rows + 1) squares; with cols + rows odd (9 x 6) corner 0
+//    is the corner whose diagonally outside square (spanning [-square, 0] x
+//    [-square, 0]) is black, which fixes the numbering in every view. With
+//    cols + rows even the colours are the same after a half turn and no
+//    image can tell corner 0 from corner N - 1 (detect.h says what the
+//    detector then does).
 //  - kCharuco: OpenCV contrib's CharucoBoard(squares_x, squares_y, square,
 //    marker, dictionary); its (squares_x - 1) (squares_y - 1) chessboard
 //    corners, id k at CharucoBoard::chessboardCorners[k] (computed here in
@@ -15,11 +21,14 @@
 //  - kCircleGrid: `cols` x `rows` circle centres, OpenCV's symmetric grid
 //    (findCirclesGrid, CALIB_CB_SYMMETRIC_GRID): point k at
 //    (square (k mod cols), square (k div cols), 0), `square` the centre
-//    distance.
+//    distance. Symmetric under a half turn (and a quarter turn when
+//    cols == rows): the numbering is decided from the image (detect.h).
 //  - kAsymmetricCircleGrid: OpenCV's asymmetric grid (CALIB_CB_ASYMMETRIC_GRID,
 //    patternSize (cols, rows)): point k = i cols + j (row i, column j) at
 //    ((2 j + i mod 2) square, i square, 0): `square` is OpenCV's
-//    squareSize, half the centre distance within a row.
+//    squareSize, half the centre distance within a row. With rows odd (4 x
+//    11) the layout fixes the numbering; with rows even it is symmetric
+//    under a half turn.
 #ifndef AXZB_IMAGES_TARGET_H_
 #define AXZB_IMAGES_TARGET_H_
 
