@@ -9,3 +9,6 @@ add_executable(axzb_mpso_benchmark mpso_benchmark.cc)
 target_link_libraries(axzb_mpso_benchmark PRIVATE axzb axzb_simulation)
 add_executable(axzb_robust_benchmark robust_benchmark.cc)
 target_link_libraries(axzb_robust_benchmark PRIVATE axzb axzb_simulation)
+# The detectors on rendered images: detection rate, corner error, time.
+add_executable(axzb_detector_benchmark detector_benchmark.cc)
+target_link_libraries(axzb_detector_benchmark PRIVATE axzb axzb_images)
