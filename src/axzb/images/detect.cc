@@ -205,7 +205,7 @@ void RefineChessboardCorners(const cv::Mat& grey, int cols, int rows, int half_w
           nearest = std::min(nearest, static_cast<double>(std::max(std::abs(d.x), std::abs(d.y))));
         }
       }
-      by_window[std::clamp(static_cast<int>(0.4 * nearest), 2, 10)].push_back(k);
+      by_window[static_cast<int>(std::clamp(0.4 * nearest, 2.0, 10.0))].push_back(k);
     }
   }
   for (int w = 2; w <= 10; ++w) {
@@ -299,7 +299,7 @@ Detection DetectCharuco(const cv::Mat& grey, const Target& target,
     for (const std::vector<cv::Point2f>& m : markers) {
       for (const cv::Point2f& q : m) nearest = std::min(nearest, cv::norm(c - q));
     }
-    const int w = std::clamp(static_cast<int>(nearest / std::sqrt(2.0)), 1, 10);
+    const int w = static_cast<int>(std::clamp(nearest / std::sqrt(2.0), 1.0, 10.0));
     std::vector<cv::Point2f> one{c};
     cv::cornerSubPix(grey, one, cv::Size(w, w), cv::Size(-1, -1), criteria);
     c = one[0];
