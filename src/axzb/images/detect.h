@@ -11,8 +11,10 @@
 //    or the board's approximate pose when a camera is given), then
 //    cv::cornerSubPix again to 1e-4 px steps, its half window the distance to
 //    the nearest marker corner over sqrt(2) (in [1, 10] px), so the window
-//    stays in the marker-free square around the corner. The second
-//    refinement matters: OpenCV 4.6's interpolateCornersCharuco refines with
+//    stays in the marker-free square around the corner (where that square
+//    spans only a few pixels, in oblique or distant views, so does the
+//    window, and the corner is less accurate). The second refinement
+//    matters: OpenCV 4.6's interpolateCornersCharuco refines with
 //    cornerSubPix at 0.1 px steps and returns the corners offset by
 //    (+0.5, +0.5) px from OpenCV's own pixel convention. Partial views: any
 //    subset of the corners, by id.
@@ -46,12 +48,12 @@
 //    numberings the symmetry allows, the one whose point 0 has the smallest
 //    u + v (nearest the image's top-left) is returned, and
 //    Detection::orientation_ambiguous is set. That is consistent across
-//    views only while the target's in-plane rotation in the image stays
-//    within 45 degrees of upright (or within 90 degrees for 180-degree
-//    symmetry, along the board's diagonal); beyond that, the numbering flips
-//    and the pose is wrong. Prefer a target without the symmetry (a
-//    chessboard with cols + rows odd, ChArUco, an asymmetric grid with odd
-//    rows).
+//    views only while, in the image, the direction from point 0 to the last
+//    point stays within 90 degrees of the down-right diagonal (1, 1) (for a
+//    square symmetric grid: while the board turns by less than 45 degrees
+//    from upright); beyond that the numbering flips and the pose is wrong.
+//    Prefer a target without the symmetry (a chessboard with cols + rows
+//    odd, ChArUco, an asymmetric grid with odd rows).
 //  - ChArUco: the ids are the board's own (no ambiguity), ascending.
 //  - An asymmetric circle grid with an even number of rows can be numbered
 //    by findCirclesGrid in a way that matches no view of the layout; the
