@@ -35,6 +35,7 @@
 
 #include "axzb/images/detect.h"
 #include "axzb/images/render.h"
+#include "axzb/numerics/statistics.h"
 #include "axzb/model/metrics.h"
 
 namespace {

@@ -108,8 +108,8 @@ int main(int argc, char** argv) {
       SyntheticImagesOptions o;
       o.setup = c.setup;
       o.stations = c.stations;
-      o.cols = c.cols;
-      o.rows = c.rows;
+      o.target.cols = c.cols;
+      o.target.rows = c.rows;
       o.seed = 1 + t;
       o.noise_seed = 100 + t;
       const SyntheticImages s = MakeSyntheticImages(o);

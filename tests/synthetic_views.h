@@ -1,6 +1,6 @@
-// Synthetic views of a target for the images layer's tests: poses around
-// the target, pixels by the camera model (camera.h ProjectPoints), seeded
-// Gaussian pixel noise. No images.
+// Synthetic views of a target for the images layer's tests: the shared view
+// sampler (render.h), pixels by the camera model (camera.h ProjectPoints),
+// seeded Gaussian pixel noise. No images.
 #ifndef AXZB_TESTS_SYNTHETIC_VIEWS_H_
 #define AXZB_TESTS_SYNTHETIC_VIEWS_H_
 
@@ -15,6 +15,7 @@
 #include "axzb/core/so3.h"
 #include "axzb/images/camera.h"
 #include "axzb/images/observation.h"
+#include "axzb/images/render.h"
 #include "axzb/images/target.h"
 
 namespace axzb::testing {
@@ -35,57 +36,26 @@ inline CameraModel TestCamera() {
   return c;
 }
 
-// The pose of a camera at `distance` from the target's centre, seen at
-// `tilt` (radians, from the plane's normal) in azimuth `azimuth`, rolled by
-// `roll` about its optical axis, looking at the centre shifted by `aim`.
-inline Rigid3 CameraLookingAt(const Target& target, double distance, double tilt, double azimuth,
-                              double roll, const Eigen::Vector3d& aim = Eigen::Vector3d::Zero()) {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  const std::vector<Eigen::Vector3d> points = target.Points();
-  for (const Eigen::Vector3d& p : points) centre += p;
-  centre /= static_cast<double>(points.size());
-  centre += aim;
-  const Eigen::Vector3d direction(std::sin(tilt) * std::cos(azimuth),
-                                  std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
-  const Eigen::Vector3d position = centre + distance * direction;  // target frame
-  const Eigen::Vector3d z = (centre - position).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitY()).normalized();
-  const Eigen::Vector3d y0 = z.cross(x);
-  const Eigen::Vector3d xr = std::cos(roll) * x + std::sin(roll) * y0;
-  const Eigen::Vector3d yr = z.cross(xr);
-  Eigen::Matrix3d target_from_camera_rotation;
-  target_from_camera_rotation << xr, yr, z;
-  return Rigid3(target_from_camera_rotation, position).Inverse();
-}
-
-// `n` views with tilts of 10 to 45 degrees, all azimuths and rolls up to 30
-// degrees, at `distance`; every point inside the image; pixel noise of
-// `noise_px` per axis.
+// `n` views (render.h SampleViews: every point in front and inside the
+// image) with tilts of 10 to 45 degrees, all azimuths, rolls up to 30
+// degrees; pixels by the camera model with pixel noise of `noise_px` per
+// axis.
 inline std::vector<SyntheticView> SyntheticViews(const Target& target, const CameraModel& camera,
-                                                 int n, double distance, double noise_px,
-                                                 uint64_t seed) {
-  Rng rng(seed);
+                                                 int n, double noise_px, uint64_t seed) {
+  ViewSamplingOptions options;
+  options.min_tilt_deg = 10.0;
+  options.max_tilt_deg = 45.0;
+  options.max_roll_deg = 30.0;
+  Rng rng(DeriveSeed(seed, 1));
   const std::vector<Eigen::Vector3d> points = target.Points();
   std::vector<SyntheticView> views;
-  while (static_cast<int>(views.size()) < n) {
-    const double tilt = rng.Uniform(10.0, 45.0) * kRadPerDeg;
-    const double azimuth = rng.Uniform(0.0, 360.0) * kRadPerDeg;
-    const double roll = rng.Uniform(-30.0, 30.0) * kRadPerDeg;
-    const Eigen::Vector3d aim(rng.Uniform(-0.1, 0.1) * distance,
-                              rng.Uniform(-0.1, 0.1) * distance, 0.0);
+  for (const Rigid3& T : SampleViews(target, camera, n, seed, options)) {
     SyntheticView view;
-    view.camera_from_target = CameraLookingAt(target, distance, tilt, azimuth, roll, aim);
-    const std::vector<Eigen::Vector2d> u = ProjectPoints(camera, view.camera_from_target, points);
-    bool inside = true;
-    for (const Eigen::Vector2d& p : u) {
-      inside = inside && p.x() > 5 && p.y() > 5 && p.x() < camera.width - 5 &&
-               p.y() < camera.height - 5;
-    }
-    if (!inside) continue;
+    view.camera_from_target = T;
+    const std::vector<Eigen::Vector2d> u = ProjectPoints(camera, T, points);
     for (size_t k = 0; k < u.size(); ++k) {
       view.observation.ids.push_back(static_cast<int>(k));
-      view.observation.pixels.push_back(
-          u[k] + noise_px * Eigen::Vector2d(rng.Gaussian(), rng.Gaussian()));
+      view.observation.pixels.push_back(u[k] + noise_px * Eigen::Vector2d(rng.Gaussian(), rng.Gaussian()));
     }
     views.push_back(view);
   }

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
 
   const std::vector<Command> commands = {
       AddCalibrateCommand(&app),
+      AddCalibrateImagesCommand(&app),
       AddSimulateCommand(&app),
       AddDemoCommand(&app),
       AddStudyCommand(&app),

@@ -60,6 +60,24 @@ json MatrixToJson(const Eigen::Matrix4d& m) {
   return rows;
 }
 
+json UncertaintyToJson(const Uncertainty& u) {
+  json cov = json::array();
+  for (int i = 0; i < 12; ++i) {
+    json row = json::array();
+    for (int j = 0; j < 12; ++j) row.push_back(u.covariance(i, j));
+    cov.push_back(row);
+  }
+  return {{"X", {{"rotation_deg", u.x_rotation_deg()}, {"translation", u.x_translation()}}},
+          {"Z", {{"rotation_deg", u.z_rotation_deg()}, {"translation", u.z_translation()}}},
+          {"covariance", cov}};
+}
+
+json CameraToJson(const CameraModel& camera) {
+  json K = json::array();
+  for (int r = 0; r < 3; ++r) K.push_back({camera.K(r, 0), camera.K(r, 1), camera.K(r, 2)});
+  return {{"K", K}, {"dist", camera.dist}, {"image_size", {camera.width, camera.height}}};
+}
+
 json NoiseLevelToJson(const NoiseLevel& level) {
   return {{"rotation_deg", level.rotation_rad * kDegPerRad},
           {"translation", level.translation}};
@@ -226,19 +244,71 @@ std::string ReportToJson(const CalibrationReport& report, Method method) {
   out["warnings"] = r.warnings;
   out["diagnostics"] = DiagnosticsToJson(report.diagnostics);
   if (r.inliers) out["inliers"] = *r.inliers;
-  if (r.uncertainty) {
-    const Uncertainty& u = *r.uncertainty;
-    json cov = json::array();
-    for (int i = 0; i < 12; ++i) {
-      json row = json::array();
-      for (int j = 0; j < 12; ++j) row.push_back(u.covariance(i, j));
-      cov.push_back(row);
+  if (r.uncertainty) out["uncertainty"] = UncertaintyToJson(*r.uncertainty);
+  return out.dump(2) + "\n";
+}
+
+std::string ImageCalibrationToJson(const ImageCalibrationResult& r) {
+  json out;
+  out["setup"] = SetupToString(r.setup);
+  out["X"] = MatrixToJson(r.X.ToMatrix());
+  out["Z"] = MatrixToJson(r.Z.ToMatrix());
+  out["camera"] = CameraToJson(r.camera);
+  out["camera_calibrated"] = r.camera_calibrated;
+  out["camera_refined"] = r.camera_refined;
+  out["reprojection_rms_px"] = r.reprojection_rms_px;
+  out["pixel_sigma"] = r.pixel_sigma;
+  out["used_stations"] = r.used_stations;
+  out["used_points"] = r.used_points;
+  json stations = json::array();
+  for (const ImageStationReport& s : r.stations) {
+    json station = {{"image", s.image},
+                    {"detected", s.detected},
+                    {"used", s.used},
+                    {"num_points", s.num_points},
+                    {"reprojection_rms_px", s.reprojection_rms_px}};
+    if (!s.reason.empty()) station["reason"] = s.reason;
+    if (s.homography.valid) {
+      station["homography_rms_px"] = s.homography.rms_px;
+      station["homography_max_px"] = s.homography.max_px;
     }
-    out["uncertainty"] = {
-        {"X", {{"rotation_deg", u.x_rotation_deg()}, {"translation", u.x_translation()}}},
-        {"Z", {{"rotation_deg", u.z_rotation_deg()}, {"translation", u.z_translation()}}},
-        {"covariance", cov}};
+    if (s.detected && s.pnp_rms_px > 0.0) station["pnp_rms_px"] = s.pnp_rms_px;
+    if (r.holdout) station["holdout_rms_px"] = s.holdout_rms_px;
+    stations.push_back(station);
   }
+  out["stations"] = stations;
+  if (r.uncertainty) {
+    out["uncertainty"] = UncertaintyToJson(*r.uncertainty);
+    if (r.camera_covariance.size() > 0) {
+      json cov = json::array();
+      for (Eigen::Index i = 0; i < r.camera_covariance.rows(); ++i) {
+        json row = json::array();
+        for (Eigen::Index j = 0; j < r.camera_covariance.cols(); ++j) row.push_back(r.camera_covariance(i, j));
+        cov.push_back(row);
+      }
+      out["uncertainty"]["camera_covariance"] = cov;
+    }
+  }
+  out["start"] = {{"method", "ml"},
+                  {"X", MatrixToJson(r.start_X.ToMatrix())},
+                  {"Z", MatrixToJson(r.start_Z.ToMatrix())},
+                  {"rms_rotation_deg", r.start_rms_rotation_deg},
+                  {"rms_translation", r.start_rms_translation}};
+  if (r.holdout) {
+    json folds = json::array();
+    for (const CrossValidationFold& f : r.holdout->folds) {
+      folds.push_back({{"held_out", f.held_out}, {"ok", f.ok}, {"num_points", f.num_points},
+                       {"rms_px", f.rms_px}});
+    }
+    out["holdout"] = {{"folds", r.holdout->folds.size()},
+                      {"rms_px", r.holdout->rms_px},
+                      {"num_points", r.holdout->num_points},
+                      {"per_fold", folds}};
+  }
+  out["warnings"] = r.warnings;
+  out["timings"] = {{"detect_seconds", r.detect_seconds},
+                    {"calibrate_seconds", r.calibrate_seconds},
+                    {"holdout_seconds", r.holdout_seconds}};
   return out.dump(2) + "\n";
 }
 

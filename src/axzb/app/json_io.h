@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "axzb/calibration/calibrate.h"
+#include "axzb/images/pipeline.h"
 #include "axzb/core/problem.h"
 #include "axzb/core/status.h"
 #include "axzb/simulation/simulator.h"
@@ -32,6 +33,14 @@ Check WriteTextFile(const std::string& path, const std::string& text);
 // "warnings", "solve_seconds", and "uncertainty" when the method gives one}.
 // Must only be called for an ok() result.
 std::string ReportToJson(const CalibrationReport& report, Method method);
+
+// The output of calibrate-images (CONTRACT.md): setup, X, Z, camera,
+// reprojection_rms_px, stations (image, detected, used, reprojection_rms_px,
+// and reason, num_points, the homography check, the PnP RMS, the held-out
+// RMS), and beyond the contract: uncertainty (as calibrate's, plus the
+// camera's covariance when refined), the pose-level start, the
+// cross-validation, warnings and timings. NaN (not computed) is null.
+std::string ImageCalibrationToJson(const ImageCalibrationResult& result);
 
 // The simulate output: the input format plus "truth": {"X", "Z"}, "units"
 // and "simulation" (robot, case, seed, noise distribution, joint angles).

@@ -30,8 +30,10 @@ struct ImageDataset {
   // taken from the images (app/image_dataset_io.h CameraWithImageSize).
   std::optional<CameraModel> camera;
   std::vector<ImageStation> stations;
-  // A homography threshold the input format carries (industrial_calibration's
-  // `homography_threshold`), pixels; absent: the pipeline's default.
+  // A homography threshold the input format carries, pixels, on the mean
+  // residual (industrial_calibration's `homography_threshold`: the mean
+  // error of a homography fitted to the target's points); absent: the
+  // pipeline's default (on the largest residual).
   std::optional<double> homography_threshold_px;
 };
 

@@ -363,12 +363,21 @@ Detection DetectValidated(const cv::Mat& image, const Target& target,
     if (!d.homography.valid) {
       d.found = false;
       d.reason = "homography check: " + d.homography.message;
-    } else if (d.homography.max_px > options.homography_threshold_px) {
+    } else if (options.homography_statistic == HomographyStatistic::kMax &&
+               d.homography.max_px > options.homography_threshold_px) {
       d.found = false;
       d.reason = "homography check: largest residual " + Number(d.homography.max_px) +
                  " px (point " + std::to_string(d.homography.worst_id) + ") exceeds " +
                  Number(options.homography_threshold_px) + " px; rms " +
                  Number(d.homography.rms_px) + " px over " +
+                 std::to_string(d.homography.num_points) + " points";
+    } else if (options.homography_statistic == HomographyStatistic::kMean &&
+               d.homography.mean_px > options.homography_threshold_px) {
+      d.found = false;
+      d.reason = "homography check: mean residual " + Number(d.homography.mean_px) +
+                 " px exceeds " + Number(options.homography_threshold_px) + " px; largest " +
+                 Number(d.homography.max_px) + " px (point " +
+                 std::to_string(d.homography.worst_id) + ") over " +
                  std::to_string(d.homography.num_points) + " points";
     }
   }
@@ -451,9 +460,10 @@ HomographyResiduals ComputeHomographyResiduals(const Target& target,
   }
   std::vector<cv::Point2d> mapped;
   cv::perspectiveTransform(src, mapped, H);
-  double sum2 = 0.0;
+  double sum = 0.0, sum2 = 0.0;
   for (size_t k = 0; k < n; ++k) {
     const double e = cv::norm(mapped[k] - dst[k]);
+    sum += e;
     sum2 += e * e;
     if (e > h.max_px || h.worst_id < 0) {
       h.max_px = e;
@@ -461,6 +471,7 @@ HomographyResiduals ComputeHomographyResiduals(const Target& target,
     }
   }
   h.rms_px = std::sqrt(sum2 / n);
+  h.mean_px = sum / n;
   h.valid = std::isfinite(h.rms_px);
   if (!h.valid) h.message = "non-finite residuals";
   return h;

@@ -100,6 +100,11 @@ enum class ChessboardDetector {
 const char* ChessboardDetectorToString(ChessboardDetector detector);
 std::optional<ChessboardDetector> StringToChessboardDetector(const std::string& name);
 
+// Which residual of the homography check is held against its threshold:
+// the largest (one bad point among N moves the RMS by only ~1/sqrt(N) of its
+// error), or the mean (industrial_calibration's homography_threshold).
+enum class HomographyStatistic { kMax, kMean };
+
 struct DetectionOptions {
   // The default is the classic detector, by this rule: the sector-based one
   // would have to be more accurate on images blurred as optics blur them
@@ -127,6 +132,7 @@ struct DetectionOptions {
   // distortion the camera model does not describe and still catches a point
   // misplaced by more than a few pixels, or a wrong numbering.
   double homography_threshold_px = 3.0;
+  HomographyStatistic homography_statistic = HomographyStatistic::kMax;
   // The camera, if known: undistorts the pixels of the homography check and
   // gives ChArUco's interpolation the board's approximate pose. Its image
   // size must be the images'.
@@ -146,6 +152,7 @@ struct HomographyResiduals {
   std::string message;  // why not valid
   int num_points = 0;   // with exactly 4 the fit is exact: the check cannot fail
   double rms_px = 0.0;
+  double mean_px = 0.0;
   double max_px = 0.0;
   int worst_id = -1;  // the id of the point with the largest residual
 };

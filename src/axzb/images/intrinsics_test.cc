@@ -45,7 +45,7 @@ TEST(Intrinsics, RecoversTheCameraWithinItsReportedStandardDeviations) {
   double sum_sq = 0.0;
   int count = 0;
   for (uint64_t seed = 1; seed <= 12; ++seed) {
-    const auto views = SyntheticViews(target, truth, 15, 450.0, 0.3, seed);
+    const auto views = SyntheticViews(target, truth, 15, 0.3, seed);
     const IntrinsicsResult r = CalibrateIntrinsics(target, Observations(views), truth.width,
                                                    truth.height);
     ASSERT_TRUE(r.ok()) << r.message;
@@ -68,7 +68,7 @@ TEST(Intrinsics, RecoversTheCameraWithinItsReportedStandardDeviations) {
 TEST(Intrinsics, NoiseFreeViewsGiveTheCameraAndThePoses) {
   const Target target = Chessboard();
   const CameraModel truth = TestCamera();
-  const auto views = SyntheticViews(target, truth, 12, 450.0, 0.0, 3);
+  const auto views = SyntheticViews(target, truth, 12, 0.0, 3);
   const IntrinsicsResult r =
       CalibrateIntrinsics(target, Observations(views), truth.width, truth.height);
   ASSERT_TRUE(r.ok()) << r.message;
@@ -91,7 +91,7 @@ TEST(Intrinsics, NoiseFreeViewsGiveTheCameraAndThePoses) {
 TEST(Intrinsics, FewViewsHoldK3AtZero) {
   const Target target = Chessboard();
   const CameraModel truth = TestCamera();
-  const auto views = SyntheticViews(target, truth, 5, 450.0, 0.2, 4);
+  const auto views = SyntheticViews(target, truth, 5, 0.2, 4);
   const IntrinsicsResult r =
       CalibrateIntrinsics(target, Observations(views), truth.width, truth.height);
   ASSERT_TRUE(r.ok()) << r.message;
@@ -113,7 +113,7 @@ TEST(Intrinsics, OptionsMapOntoOpenCvsFlags) {
   const Target target = Chessboard();
   const CameraModel truth = TestCamera();
   const std::vector<TargetObservation> views =
-      Observations(SyntheticViews(target, truth, 12, 450.0, 0.2, 5));
+      Observations(SyntheticViews(target, truth, 12, 0.2, 5));
   IntrinsicsOptions o;
   o.fix_aspect_ratio = true;
   o.zero_tangent = true;
@@ -147,7 +147,7 @@ TEST(Intrinsics, PartialViewsOfACharucoBoard) {
   t.marker = 22.0;
   const CameraModel truth = TestCamera();
   std::vector<TargetObservation> views =
-      Observations(SyntheticViews(t, truth, 12, 520.0, 0.2, 6));
+      Observations(SyntheticViews(t, truth, 12, 0.2, 6));
   for (size_t i = 0; i < views.size(); ++i) {  // drop every third corner of every other view
     if (i % 2) continue;
     TargetObservation partial;
@@ -168,7 +168,7 @@ TEST(Intrinsics, RejectsBadInputWithAClearStatus) {
   const Target target = Chessboard();
   const CameraModel truth = TestCamera();
   std::vector<TargetObservation> views =
-      Observations(SyntheticViews(target, truth, 4, 450.0, 0.2, 7));
+      Observations(SyntheticViews(target, truth, 4, 0.2, 7));
   const auto run = [&](const std::vector<TargetObservation>& v, int w = 640, int h = 480,
                        const IntrinsicsOptions& o = {}) {
     const IntrinsicsResult r = CalibrateIntrinsics(target, v, w, h, o);

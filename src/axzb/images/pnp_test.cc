@@ -11,7 +11,6 @@
 namespace axzb {
 namespace {
 
-using testing::CameraLookingAt;
 using testing::SyntheticViews;
 using testing::TestCamera;
 
@@ -27,7 +26,7 @@ Target Board() {
 TEST(PnP, RecoversThePoseFromExactPixels) {
   const Target target = Board();
   const CameraModel camera = TestCamera();
-  for (const auto& view : SyntheticViews(target, camera, 10, 450.0, 0.0, 11)) {
+  for (const auto& view : SyntheticViews(target, camera, 10, 0.0, 11)) {
     const PnPResult r = EstimateCameraFromTarget(target, view.observation, camera);
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LT(RotationAngle(r.camera_from_target.rotation, view.camera_from_target.rotation), 1e-8);
@@ -42,7 +41,7 @@ TEST(PnP, RecoversThePoseFromExactPixels) {
 TEST(PnP, NoisyPixelsGiveAPoseNearTheTruth) {
   const Target target = Board();
   const CameraModel camera = TestCamera();
-  for (const auto& view : SyntheticViews(target, camera, 10, 450.0, 0.3, 12)) {
+  for (const auto& view : SyntheticViews(target, camera, 10, 0.3, 12)) {
     const PnPResult r = EstimateCameraFromTarget(target, view.observation, camera);
     ASSERT_TRUE(r.ok()) << r.message;
     // 54 points at 0.3 px from 450 mm: a few tenths of a degree, a few mm.
@@ -62,7 +61,7 @@ TEST(PnP, PartialViewOfACharucoBoard) {
   t.square = 0.036195;
   t.marker = 0.018256;
   const CameraModel camera = TestCamera();
-  const Rigid3 truth = CameraLookingAt(t, 0.6, 0.4, 1.0, 0.2);
+  const Rigid3 truth = ViewOfTarget(t, 0.6, 0.4, 1.0, 0.2);
   const std::vector<Eigen::Vector3d> points = t.Points();
   TargetObservation o;
   for (int id : {0, 1, 5, 9, 14, 22}) {
@@ -78,7 +77,7 @@ TEST(PnP, PartialViewOfACharucoBoard) {
 TEST(PnP, RejectsTooFewCollinearAndBadObservations) {
   const Target target = Board();
   const CameraModel camera = TestCamera();
-  const TargetObservation full = SyntheticViews(target, camera, 1, 450.0, 0.0, 13)[0].observation;
+  const TargetObservation full = SyntheticViews(target, camera, 1, 0.0, 13)[0].observation;
   const auto first = [&](std::vector<int> ids) {
     TargetObservation o;
     for (int id : ids) {
@@ -109,7 +108,7 @@ TEST(PnP, ChoosesThePoseInFrontOfTheCamera) {
   const Target target = Board();
   CameraModel camera = TestCamera();
   camera.dist.clear();
-  const Rigid3 front = CameraLookingAt(target, 450.0, 0.3, 0.5, 0.1);
+  const Rigid3 front = ViewOfTarget(target, 450.0, 0.3, 0.5, 0.1);
   Rigid3 behind = front;
   behind.rotation.col(0) *= -1.0;
   behind.rotation.col(1) *= -1.0;

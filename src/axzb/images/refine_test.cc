@@ -31,8 +31,8 @@ SyntheticImages Scene(CameraSetup setup, int stations, uint64_t seed, double sig
   o.seed = seed;
   o.noise_seed = noise_seed;
   o.pixel_sigma = sigma;
-  o.cols = cols;
-  o.rows = rows;
+  o.target.cols = cols;
+  o.target.rows = rows;
   return MakeSyntheticImages(o);
 }
 
@@ -638,8 +638,7 @@ TEST(RefineOnImages, BadInputGivesClearErrors) {
   EXPECT_EQ(r.message, "refine: 2 stations with detected points; at least 3 needed");
 
   // A start that turns the camera around.
-  X0 = good.X;
-  X0.rotation = ExpSO3(Eigen::Vector3d(kPi, 0, 0)) * X0.rotation;
+  X0 = Rigid3(ExpSO3(Eigen::Vector3d(kPi, 0, 0)), Eigen::Vector3d::Zero()) * good.X;  // z -> -z
   r = run(good, {}, &X0);
   EXPECT_EQ(r.status, Status::kInvalidInput);
   EXPECT_EQ(r.message,
