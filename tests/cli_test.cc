@@ -2,6 +2,7 @@
 // promises outside tools.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
@@ -374,3 +377,85 @@ TEST(Cli, SimulateRejectsABadOutlierFraction) {
 }
 
 }  // namespace
+
+// calibrate-images on a rendered data set (simulate-images): the JSON of
+// CONTRACT.md, X and Z near the truth, the report's pictures.
+TEST(Cli, CalibrateImagesEndToEnd) {
+  const std::string dir = TmpDir() + "/images_eih";
+  std::filesystem::remove_all(dir);
+  const CliRun sim = Axzb("simulate-images " + dir + " --stations 8 --seed 3", "simimg");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json manifest = json::parse(Slurp(dir + "/manifest.json"));
+  ASSERT_EQ(manifest["stations"].size(), 8u);
+  const CliRun cal = Axzb("calibrate-images " + dir + "/manifest.json --holdout 2 --report " + dir +
+                              "/report",
+                          "calimg");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const json out = json::parse(cal.out);
+  EXPECT_EQ(out["setup"], "eye-in-hand");
+  EXPECT_LT(MaxAbsDiff(out["X"], manifest["truth"]["X"]), 0.1);  // rotation entries and mm
+  EXPECT_LT(MaxAbsDiff(out["Z"], manifest["truth"]["Z"]), 1.0);
+  EXPECT_EQ(out["camera"]["image_size"], json::array({640, 480}));
+  EXPECT_LT(out["reprojection_rms_px"].get<double>(), 0.5);
+  ASSERT_EQ(out["stations"].size(), 8u);
+  for (const json& s : out["stations"]) {
+    EXPECT_TRUE(s["detected"].get<bool>() && s["used"].get<bool>()) << s.dump();
+    EXPECT_TRUE(s["image"].is_string());
+    EXPECT_TRUE(s["reprojection_rms_px"].is_number());
+  }
+  EXPECT_TRUE(out["uncertainty"]["covariance"].is_array());
+  EXPECT_TRUE(out["holdout"]["rms_px"].is_number());
+  for (const char* f : {"summary.md", "errors.png", "residuals.png", "images/000_000.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/report/" + f)) << f;
+  }
+}
+
+// Bad input per CONTRACT.md: a one-line error naming the file or station
+// and a non-zero exit; a target not found in one image is no error.
+TEST(Cli, CalibrateImagesBadInputNamesTheFileOrStation) {
+  const std::string dir = TmpDir() + "/images_bad";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(Axzb("simulate-images " + dir + " --stations 4 --seed 5", "simbad").status, 0);
+  const std::string manifest = dir + "/manifest.json";
+  const std::string original = Slurp(manifest);
+  const auto expect_error = [&](const std::string& args, const std::string& tag, const std::string& needle) {
+    const CliRun r = Axzb(args, tag);
+    EXPECT_NE(r.status, 0) << tag;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << tag << ": " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << tag << ": " << r.err;
+  };
+  expect_error("calibrate-images " + dir + "/none.json", "no_manifest", "none.json");
+  WriteFile("images_bad/broken.json", "{\"setup\": ");
+  expect_error("calibrate-images " + dir + "/broken.json", "broken_manifest", "broken.json");
+  json m = json::parse(original);
+  m["target"]["type"] = "hexagons";
+  WriteFile("images_bad/unknown.json", m.dump());
+  expect_error("calibrate-images " + dir + "/unknown.json", "unknown_target", "hexagons");
+  m = json::parse(original);
+  m["stations"][1]["image"] = "images/missing.png";
+  WriteFile("images_bad/missing.json", m.dump());
+  expect_error("calibrate-images " + dir + "/missing.json", "missing_image", "missing.png");
+  WriteFile("images_bad/images/garbage.png", "not a png");
+  m["stations"][1]["image"] = "images/garbage.png";
+  WriteFile("images_bad/garbage.json", m.dump());
+  expect_error("calibrate-images " + dir + "/garbage.json", "unreadable_image", "garbage.png");
+  const cv::Mat small(100, 100, CV_8UC1, cv::Scalar(128));
+  cv::imwrite(dir + "/images/small.png", small);
+  m["stations"][1]["image"] = "images/small.png";
+  WriteFile("images_bad/sizes.json", m.dump());
+  expect_error("calibrate-images " + dir + "/sizes.json", "different_sizes", "stations[1]");
+  // Two blank images of four: found in only 2, an error; one blank: skipped.
+  cv::imwrite(dir + "/images/blank.png", cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));
+  m = json::parse(original);
+  m["stations"][0]["image"] = "images/blank.png";
+  WriteFile("images_bad/one_blank.json", m.dump());
+  const CliRun one = Axzb("calibrate-images " + dir + "/one_blank.json", "one_blank");
+  if (one.status == 0) {
+    EXPECT_FALSE(json::parse(one.out)["stations"][0]["detected"].get<bool>());
+  } else {
+    EXPECT_NE(one.err.find("found in only"), std::string::npos) << one.err;  // 3 needed of 3 left
+  }
+  m["stations"][1]["image"] = "images/blank.png";
+  WriteFile("images_bad/two_blank.json", m.dump());
+  expect_error("calibrate-images " + dir + "/two_blank.json", "two_blank", "found in only");
+}

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
       AddCalibrateCommand(&app),
       AddCalibrateImagesCommand(&app),
       AddSimulateCommand(&app),
+      AddSimulateImagesCommand(&app),
       AddDemoCommand(&app),
       AddStudyCommand(&app),
   };

@@ -29,6 +29,7 @@ struct Command {
 
 Command AddCalibrateCommand(CLI::App* parent);
 Command AddCalibrateImagesCommand(CLI::App* parent);
+Command AddSimulateImagesCommand(CLI::App* parent);
 Command AddSimulateCommand(CLI::App* parent);
 Command AddDemoCommand(CLI::App* parent);
 Command AddStudyCommand(CLI::App* parent);

@@ -312,6 +312,35 @@ std::string ImageCalibrationToJson(const ImageCalibrationResult& r) {
   return out.dump(2) + "\n";
 }
 
+std::string ImageDatasetToManifestJson(const ImageDataset& dataset, const SyntheticImages* truth) {
+  json out;
+  if (truth) {
+    out["truth"] = {{"X", MatrixToJson(truth->X.ToMatrix())},
+                    {"Z", MatrixToJson(truth->Z.ToMatrix())},
+                    {"camera", CameraToJson(truth->camera)}};
+  }
+  out["setup"] = SetupToString(dataset.setup);
+  const Target& t = dataset.target;
+  json target = {{"type", TargetTypeToString(t.type)}, {"square", t.square}};
+  if (t.type == TargetType::kCharuco) {
+    target["squares_x"] = t.squares_x;
+    target["squares_y"] = t.squares_y;
+    target["marker"] = t.marker;
+    target["dictionary"] = t.dictionary;
+  } else {
+    target["cols"] = t.cols;
+    target["rows"] = t.rows;
+  }
+  out["target"] = target;
+  if (dataset.camera) out["camera"] = CameraToJson(*dataset.camera);
+  json stations = json::array();
+  for (const ImageStation& s : dataset.stations) {
+    stations.push_back({{"image", s.image}, {"robot", MatrixToJson(s.base_from_flange.ToMatrix())}});
+  }
+  out["stations"] = stations;
+  return out.dump(2) + "\n";
+}
+
 std::string SimulationToJson(const Simulation& simulation,
                              const SimulationOptions& options, double unit_scale,
                              const std::string& unit_name, const std::vector<bool>& outliers) {

@@ -13,6 +13,7 @@
 
 #include "axzb/calibration/calibrate.h"
 #include "axzb/images/pipeline.h"
+#include "axzb/images/synthetic.h"
 #include "axzb/core/problem.h"
 #include "axzb/core/status.h"
 #include "axzb/simulation/simulator.h"
@@ -41,6 +42,13 @@ std::string ReportToJson(const CalibrationReport& report, Method method);
 // camera's covariance when refined), the pose-level start, the
 // cross-validation, warnings and timings. NaN (not computed) is null.
 std::string ImageCalibrationToJson(const ImageCalibrationResult& result);
+
+// A data set as the JSON manifest of CONTRACT.md (setup, target, camera if
+// any, stations with image paths as given and robot = base_from_flange);
+// with `truth`, its true X, Z and camera under the key "truth", which
+// readers ignore.
+std::string ImageDatasetToManifestJson(const ImageDataset& dataset,
+                                       const SyntheticImages* truth = nullptr);
 
 // The simulate output: the input format plus "truth": {"X", "Z"}, "units"
 // and "simulation" (robot, case, seed, noise distribution, joint angles).

@@ -10,6 +10,7 @@
 #include "axzb/images/pnp.h"
 #include "axzb/images/setup.h"
 #include "axzb/model/metrics.h"
+#include "axzb/numerics/statistics.h"
 
 namespace axzb {
 
@@ -418,6 +419,23 @@ ImageCalibrationResult Steps2To6(const ImageDataset& dataset, const std::vector<
     result.holdout_seconds = SecondsSince(holdout_start);
   }
 
+  // A camera held fixed that does not describe the lens (or robot poses
+  // worse than the images) shows as residuals well above those of PnP,
+  // which fits each image on its own.
+  std::vector<double> pnp_rms;
+  for (const ImageStationReport& s : result.stations) {
+    if (s.used && s.pnp_rms_px > 0.0) pnp_rms.push_back(s.pnp_rms_px);
+  }
+  if (!result.camera_refined && !pnp_rms.empty() && result.reprojection_rms_px > 2.0 * Median(pnp_rms)) {
+    char text[300];
+    std::snprintf(text, sizeof(text),
+                  "the reprojection RMS (%.2f px) is %.1fx that of PnP in each image alone (median "
+                  "%.2f px): the camera model held fixed may not describe the lens (try refining it with X and Z), "
+                  "or the robot poses are less accurate than the images",
+                  result.reprojection_rms_px, result.reprojection_rms_px / Median(pnp_rms),
+                  Median(pnp_rms));
+    result.warnings.push_back(text);
+  }
   const int not_detected = static_cast<int>(std::count_if(
       result.stations.begin(), result.stations.end(), [](const ImageStationReport& s) { return !s.detected; }));
   if (not_detected > 0) {
