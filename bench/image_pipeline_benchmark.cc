@@ -96,8 +96,8 @@ FitFunction OpenCvFit(const ImageDataset& dataset, const std::vector<StationObse
   return [=](const std::vector<int>& training) -> StatusOr<FittedCalibration> {
     const reference::OpenCvImageFit f = reference::OpenCvImagePipeline(
         dataset.setup, dataset.target, camera, width, height, stations, training);
-    if (!f.ok) return {Check::Fail(Status::kNoConvergence, f.message), {}};
-    return {Check::Ok(), {f.X, f.Z, f.camera}};
+    if (!f.ok) return Check::Fail(Status::kNoConvergence, f.message);
+    return FittedCalibration{f.X, f.Z, f.camera};
   };
 }
 
@@ -112,8 +112,8 @@ FitFunction PoseLevelFit(const ImageDataset& dataset, const std::vector<StationO
       problem.pairs.push_back({PoseA(dataset.setup, pnp.camera_from_target), stations[i].base_from_flange});
     }
     const CalibrationReport r = Calibrate(problem);
-    if (!r.result.ok()) return {Check::Fail(r.result.status, r.result.message), {}};
-    return {Check::Ok(), {r.result.X, r.result.Z, camera}};
+    if (!r.result.ok()) return Check::Fail(r.result.status, r.result.message);
+    return FittedCalibration{r.result.X, r.result.Z, camera};
   };
 }
 

@@ -75,9 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                    ? "{x: 0.1, y: 0.2, z: 0.3, qx: 0, qy: 0, qz: 0, qw: 1}"
                                    : text.substr(at + separator.size());
       const TextFileReader read_pose = [&pose](const std::string&) {
-        StatusOr<std::string> s;
-        s.value = pose;
-        return s;
+        return StatusOr<std::string>(pose);
       };
       const StatusOr<ImageDataset> r =
           ParseIndustrialCalibrationYaml(cal, "base", "cal_data.yaml", read_pose);

@@ -272,11 +272,10 @@ released during the solve.)doc");
         const Eigen::Matrix4d mx = ToMatrix4(X, "X"), mz = ToMatrix4(Z, "Z");
         ThrowIfFailed(CheckHomogeneous(mx, "X"));
         ThrowIfFailed(CheckHomogeneous(mz, "Z"));
-        StatusOr<Uncertainty> bound;
-        {
+        const StatusOr<Uncertainty> bound = [&] {
           py::gil_scoped_release release;
-          bound = CramerRaoBound(problem.pairs, Rigid3::FromMatrix(mx), Rigid3::FromMatrix(mz), *problem.noise);
-        }
+          return CramerRaoBound(problem.pairs, Rigid3::FromMatrix(mx), Rigid3::FromMatrix(mz), *problem.noise);
+        }();
         ThrowIfFailed(bound.check);
         return bound.value;
       },

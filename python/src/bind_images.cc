@@ -130,23 +130,21 @@ void BindImages(py::module_& m) {
         const ImagePipelineOptions options =
             ToOptions(holdout, holdout_seed, detector, homography_threshold, refine_camera, fix_camera,
                       distortion, fix_k3, zero_tangent, loss, threads);
-        StatusOr<ImageDataset> dataset;
         std::string name = "manifest";
-        if (py::isinstance<py::str>(manifest) || py::hasattr(manifest, "__fspath__")) {
-          name = py::str(py::module_::import("os").attr("fspath")(manifest)).cast<std::string>();
-          dataset = ReadImageDataset(name);
-        } else {
-          const std::string dir = base_dir ? *base_dir : std::filesystem::current_path().string();
-          dataset = ParseImageManifestJson(JsonDumps(manifest, "manifest"), dir, name);
-        }
+        const bool is_path = py::isinstance<py::str>(manifest) || py::hasattr(manifest, "__fspath__");
+        if (is_path) name = py::str(py::module_::import("os").attr("fspath")(manifest)).cast<std::string>();
+        const StatusOr<ImageDataset> dataset =
+            is_path ? ReadImageDataset(name)
+                    : ParseImageManifestJson(JsonDumps(manifest, "manifest"),
+                                             base_dir ? *base_dir : std::filesystem::current_path().string(),
+                                             name);
         ThrowIfFailed(dataset.check);
         std::vector<cv::Mat> mats;
         if (images.is_none()) {
-          StatusOr<std::vector<cv::Mat>> loaded;
-          {
+          const StatusOr<std::vector<cv::Mat>> loaded = [&] {
             py::gil_scoped_release release;
-            loaded = LoadImages(dataset.value, options.threads);
-          }
+            return LoadImages(dataset.value, options.threads);
+          }();
           if (!loaded.ok()) throw py::value_error(name + ": " + loaded.check.message);
           mats = std::move(loaded.value);
         } else {

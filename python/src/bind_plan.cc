@@ -62,11 +62,10 @@ void BindPlan(py::module_& m) {
         options.guard_rounds = guard_rounds;
         std::string error;
         if (!options.IsValid(&error)) throw py::value_error(error);
-        StatusOr<PlanOutcome> outcome;
-        {
+        const StatusOr<PlanOutcome> outcome = [&] {
           py::gil_scoped_release release;
-          outcome = RunPlan(request.value, options);
-        }
+          return RunPlan(request.value, options);
+        }();
         if (!outcome.ok()) throw py::value_error(doc.name + ": " + outcome.check.message);
         return JsonLoads(PlanToJson(outcome.value, options));
       },
@@ -82,11 +81,10 @@ void BindPlan(py::module_& m) {
         const Document new_data = ReadDocument(data, "data");
         DriftOptions options;
         options.alpha = alpha;
-        StatusOr<CheckOutcome> outcome;
-        {
+        const StatusOr<CheckOutcome> outcome = [&] {
           py::gil_scoped_release release;
-          outcome = RunCheck(cal.text, cal.name, new_data.text, new_data.name, options);
-        }
+          return RunCheck(cal.text, cal.name, new_data.text, new_data.name, options);
+        }();
         ThrowIfFailed(outcome.check);
         py::dict out = JsonLoads(DriftReportToJson(outcome.value.report));
         out["warnings"] = outcome.value.warnings;
@@ -99,11 +97,10 @@ void BindPlan(py::module_& m) {
       [](py::object calibration, py::object data) {
         const Document cal = ReadDocument(calibration, "calibration");
         const Document new_data = ReadDocument(data, "data");
-        StatusOr<UpdateOutcome> outcome;
-        {
+        const StatusOr<UpdateOutcome> outcome = [&] {
           py::gil_scoped_release release;
-          outcome = RunUpdate(cal.text, cal.name, new_data.text, new_data.name);
-        }
+          return RunUpdate(cal.text, cal.name, new_data.text, new_data.name);
+        }();
         ThrowIfFailed(outcome.check);
         return JsonLoads(IncrementalToJson(outcome.value.state, outcome.value.stations_added));
       },

@@ -125,11 +125,10 @@ axzb.Simulation: .A, .B, .noise for axzb.calibrate, .X_true, .Z_true.)doc");
         named.cases = cases;
         const StatusOr<StudyOptions> options = ToStudyOptions(named);
         ThrowIfFailed(options.check);
-        StatusOr<StudyResult> result;
-        {
+        const StatusOr<StudyResult> result = [&] {
           py::gil_scoped_release release;
-          result = RunStudy(options.value);
-        }
+          return RunStudy(options.value);
+        }();
         ThrowIfFailed(result.check);
         if (out) ThrowIfFailed(WriteStudyFiles(result.value, *out));
         py::list rows;

@@ -46,19 +46,7 @@ std::string OneLine(std::string m) {
   return m;
 }
 
-template <typename T>
-StatusOr<T> Fail(const std::string& message) {
-  StatusOr<T> out;
-  out.check = Check::Fail(Status::kInvalidInput, OneLine(message));
-  return out;
-}
-
-template <typename T, typename U>
-StatusOr<T> Forward(const StatusOr<U>& failed) {
-  StatusOr<T> out;
-  out.check = failed.check;
-  return out;
-}
+Check Fail(const std::string& message) { return Check::Fail(Status::kInvalidInput, OneLine(message)); }
 
 // A user's string in a message: quoted, control bytes escaped, bounded.
 std::string Quote(const std::string& s) {
@@ -139,22 +127,22 @@ Rigid3 BaseFromFlange(const Eigen::Matrix4d& robot, bool flange_from_base) {
 StatusOr<std::string> ReadBoundedFile(const std::string& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (!ec && fs::is_directory(status)) return Fail<std::string>("'" + path + "' is a directory");
+  if (!ec && fs::is_directory(status)) return Fail("'" + path + "' is a directory");
   // A FIFO or a device could block or never end.
   if (!ec && fs::exists(status) && !fs::is_regular_file(status) && path != "-") {
-    return Fail<std::string>("'" + path + "' is not a regular file");
+    return Fail("'" + path + "' is not a regular file");
   }
   if (!ec && fs::is_regular_file(status)) {
     const uintmax_t size = fs::file_size(path, ec);
     if (!ec && size > kMaxDatasetFileBytes) {
-      return Fail<std::string>("'" + path + "' is " + std::to_string(size) +
+      return Fail("'" + path + "' is " + std::to_string(size) +
                                " bytes, more than the " + std::to_string(kMaxDatasetFileBytes) +
                                " a data set file may have");
     }
   }
   StatusOr<std::string> text = ReadTextFile(path);
   if (text.ok() && text.value.size() > kMaxDatasetFileBytes) {
-    return Fail<std::string>("'" + path + "' is larger than the " +
+    return Fail("'" + path + "' is larger than the " +
                              std::to_string(kMaxDatasetFileBytes) +
                              " bytes a data set file may have");
   }
@@ -167,16 +155,14 @@ class JsonFields {
  public:
   explicit JsonFields(std::string name) : name_(std::move(name)) {}
 
-  template <typename T>
-  StatusOr<T> Error(const std::string& where, const std::string& what) const {
-    return Fail<T>(name_ + ": " + where + ": " + what);
+  Check Error(const std::string& where, const std::string& what) const {
+    return Fail(name_ + ": " + where + ": " + what);
   }
 
   // "<file>: <where> '<value>' is not supported (known: <known>)".
-  template <typename T>
-  StatusOr<T> Unsupported(const std::string& where, const std::string& value,
-                          const std::string& known) const {
-    return Fail<T>(name_ + ": " + where + " " + Quote(value) + " is not supported (known: " +
+  Check Unsupported(const std::string& where, const std::string& value,
+                    const std::string& known) const {
+    return Fail(name_ + ": " + where + " " + Quote(value) + " is not supported (known: " +
                    known + ")");
   }
 
@@ -186,33 +172,33 @@ class JsonFields {
     const auto it = object.find(key);
     const std::string range =
         "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
-    if (it == object.end()) return Error<long long>(at, "missing (" + range + ")");
+    if (it == object.end()) return Error(at, "missing (" + range + ")");
     long long v = 0;
     if (it->is_number_unsigned()) {
       const uint64_t u = it->get<uint64_t>();
-      if (u > static_cast<uint64_t>(hi)) return Error<long long>(at, "must be " + range);
+      if (u > static_cast<uint64_t>(hi)) return Error(at, "must be " + range);
       v = static_cast<long long>(u);
     } else if (it->is_number_integer()) {
       v = it->get<int64_t>();
     } else {
-      return Error<long long>(at, "must be " + range + ", got " + std::string(it->type_name()));
+      return Error(at, "must be " + range + ", got " + std::string(it->type_name()));
     }
-    if (v < lo || v > hi) return Error<long long>(at, "must be " + range + ", got " + std::to_string(v));
-    StatusOr<long long> out;
-    out.value = v;
+    if (v < lo || v > hi) return Error(at, "must be " + range + ", got " + std::to_string(v));
+    long long out;
+    out = v;
     return out;
   }
 
   StatusOr<double> Number(const json& object, const char* key, const std::string& where) const {
     const std::string at = where + "." + key;
     const auto it = object.find(key);
-    if (it == object.end()) return Error<double>(at, "missing (a number)");
+    if (it == object.end()) return Error(at, "missing (a number)");
     if (!it->is_number()) {
-      return Error<double>(at, "must be a number, got " + std::string(it->type_name()));
+      return Error(at, "must be a number, got " + std::string(it->type_name()));
     }
-    StatusOr<double> out;
-    out.value = it->get<double>();
-    if (!std::isfinite(out.value)) return Error<double>(at, "must be a finite number");
+    double out;
+    out = it->get<double>();
+    if (!std::isfinite(out)) return Error(at, "must be a finite number");
     return out;
   }
 
@@ -220,12 +206,12 @@ class JsonFields {
                                const std::string& what) const {
     const std::string at = where.empty() ? std::string(key) : where + "." + key;
     const auto it = object.find(key);
-    if (it == object.end()) return Error<std::string>(at, "missing (" + what + ")");
+    if (it == object.end()) return Error(at, "missing (" + what + ")");
     if (!it->is_string()) {
-      return Error<std::string>(at, "must be " + what + ", got " + std::string(it->type_name()));
+      return Error(at, "must be " + what + ", got " + std::string(it->type_name()));
     }
-    StatusOr<std::string> out;
-    out.value = it->get<std::string>();
+    std::string out;
+    out = it->get<std::string>();
     return out;
   }
 
@@ -237,34 +223,34 @@ class JsonFields {
 
 StatusOr<Target> ParseTargetJson(const json& j, const JsonFields& f) {
   if (!j.is_object()) {
-    return f.Error<Target>("target", "must be an object {\"type\": \"chessboard\", ...}");
+    return f.Error("target", "must be an object {\"type\": \"chessboard\", ...}");
   }
   const StatusOr<std::string> type_name =
       f.String(j, "type", "target", "a string: chessboard, charuco, circles or acircles");
-  if (!type_name.ok()) return Forward<Target>(type_name);
+  if (!type_name.ok()) return type_name.check;
   const std::optional<TargetType> type = StringToTargetType(type_name.value);
   if (!type) {
-    return f.Unsupported<Target>("target.type", type_name.value,
+    return f.Unsupported("target.type", type_name.value,
                                  "chessboard, charuco, circles, acircles");
   }
   Target t;
   t.type = *type;
   const StatusOr<double> square = f.Number(j, "square", "target");
-  if (!square.ok()) return Forward<Target>(square);
+  if (!square.ok()) return square.check;
   t.square = square.value;
   if (t.type == TargetType::kCharuco) {
     const StatusOr<long long> sx = f.Integer(j, "squares_x", "target", 1, kMaxGridSize);
-    if (!sx.ok()) return Forward<Target>(sx);
+    if (!sx.ok()) return sx.check;
     const StatusOr<long long> sy = f.Integer(j, "squares_y", "target", 1, kMaxGridSize);
-    if (!sy.ok()) return Forward<Target>(sy);
+    if (!sy.ok()) return sy.check;
     const StatusOr<double> marker = f.Number(j, "marker", "target");
-    if (!marker.ok()) return Forward<Target>(marker);
+    if (!marker.ok()) return marker.check;
     t.squares_x = static_cast<int>(sx.value);
     t.squares_y = static_cast<int>(sy.value);
     t.marker = marker.value;
     const auto d = j.find("dictionary");
     if (d == j.end()) {
-      return f.Error<Target>("target.dictionary", "missing (OpenCV's name, e.g. \"DICT_6X6_250\")");
+      return f.Error("target.dictionary", "missing (OpenCV's name, e.g. \"DICT_6X6_250\")");
     }
     if (d->is_string()) {
       t.dictionary = d->get<std::string>();
@@ -274,50 +260,50 @@ StatusOr<Target> ParseTargetJson(const json& j, const JsonFields& f) {
         name = ArucoDictionaryName(static_cast<int>(d->get<uint64_t>()));
       }
       if (!name) {
-        return f.Error<Target>("target.dictionary",
+        return f.Error("target.dictionary",
                                "not one of OpenCV's predefined dictionary ids (0 = DICT_4X4_50 "
                                "... 20 = DICT_APRILTAG_36h11)");
       }
       t.dictionary = *name;
     } else {
-      return f.Error<Target>("target.dictionary",
+      return f.Error("target.dictionary",
                              "must be OpenCV's dictionary name (\"DICT_6X6_250\") or id");
     }
   } else {
     const StatusOr<long long> cols = f.Integer(j, "cols", "target", 1, kMaxGridSize);
-    if (!cols.ok()) return Forward<Target>(cols);
+    if (!cols.ok()) return cols.check;
     const StatusOr<long long> rows = f.Integer(j, "rows", "target", 1, kMaxGridSize);
-    if (!rows.ok()) return Forward<Target>(rows);
+    if (!rows.ok()) return rows.check;
     t.cols = static_cast<int>(cols.value);
     t.rows = static_cast<int>(rows.value);
   }
   std::string error;
-  if (!t.IsValid(&error)) return Fail<Target>(f.name() + ": " + error);
-  StatusOr<Target> out;
-  out.value = t;
+  if (!t.IsValid(&error)) return Fail(f.name() + ": " + error);
+  Target out;
+  out = t;
   return out;
 }
 
 StatusOr<CameraModel> ParseCameraJson(const json& j, const JsonFields& f) {
   if (!j.is_object()) {
-    return f.Error<CameraModel>("camera", "must be an object {\"K\": 3x3, \"dist\": [...], "
+    return f.Error("camera", "must be an object {\"K\": 3x3, \"dist\": [...], "
                                           "\"image_size\": [w, h]}");
   }
   CameraModel camera;
   const auto K = j.find("K");
-  if (K == j.end()) return f.Error<CameraModel>("camera.K", "missing (3x3 array of numbers)");
+  if (K == j.end()) return f.Error("camera.K", "missing (3x3 array of numbers)");
   if (!K->is_array() || K->size() != 3) {
-    return f.Error<CameraModel>("camera.K", "must be a 3x3 array of numbers");
+    return f.Error("camera.K", "must be a 3x3 array of numbers");
   }
   for (int r = 0; r < 3; ++r) {
     const json& row = (*K)[r];
     if (!row.is_array() || row.size() != 3) {
-      return f.Error<CameraModel>("camera.K[" + std::to_string(r) + "]",
+      return f.Error("camera.K[" + std::to_string(r) + "]",
                                   "must be an array of 3 numbers");
     }
     for (int c = 0; c < 3; ++c) {
       if (!row[c].is_number()) {
-        return f.Error<CameraModel>(
+        return f.Error(
             "camera.K[" + std::to_string(r) + "][" + std::to_string(c) + "]", "must be a number");
       }
       camera.K(r, c) = row[c].get<double>();
@@ -326,11 +312,11 @@ StatusOr<CameraModel> ParseCameraJson(const json& j, const JsonFields& f) {
   const auto dist = j.find("dist");
   if (dist != j.end() && !dist->is_null()) {
     if (!dist->is_array()) {
-      return f.Error<CameraModel>("camera.dist", "must be an array of numbers (OpenCV's order)");
+      return f.Error("camera.dist", "must be an array of numbers (OpenCV's order)");
     }
     for (size_t k = 0; k < dist->size(); ++k) {
       if (!(*dist)[k].is_number()) {
-        return f.Error<CameraModel>("camera.dist[" + std::to_string(k) + "]", "must be a number");
+        return f.Error("camera.dist[" + std::to_string(k) + "]", "must be a number");
       }
       camera.dist.push_back((*dist)[k].get<double>());
     }
@@ -338,7 +324,7 @@ StatusOr<CameraModel> ParseCameraJson(const json& j, const JsonFields& f) {
   const auto size = j.find("image_size");
   if (size != j.end() && !size->is_null()) {
     if (!size->is_array() || size->size() != 2) {
-      return f.Error<CameraModel>("camera.image_size", "must be [width, height] in pixels");
+      return f.Error("camera.image_size", "must be [width, height] in pixels");
     }
     int wh[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
@@ -346,7 +332,7 @@ StatusOr<CameraModel> ParseCameraJson(const json& j, const JsonFields& f) {
       const bool positive = v.is_number_unsigned() && v.get<uint64_t>() >= 1 &&
                             v.get<uint64_t>() <= static_cast<uint64_t>(kMaxImageSide);
       if (!positive) {
-        return f.Error<CameraModel>("camera.image_size[" + std::to_string(k) + "]",
+        return f.Error("camera.image_size[" + std::to_string(k) + "]",
                                     "must be a positive integer (pixels)");
       }
       wh[k] = static_cast<int>(v.get<uint64_t>());
@@ -355,40 +341,40 @@ StatusOr<CameraModel> ParseCameraJson(const json& j, const JsonFields& f) {
     camera.height = wh[1];
   }
   const Check valid = CheckCameraWithoutSize(camera);
-  if (!valid.ok()) return Fail<CameraModel>(f.name() + ": " + valid.message);
-  StatusOr<CameraModel> out;
-  out.value = camera;
+  if (!valid.ok()) return Fail(f.name() + ": " + valid.message);
+  CameraModel out;
+  out = camera;
   return out;
 }
 
 StatusOr<ImageDataset> ParseManifestDocument(const json& doc, const std::string& base_dir,
                                              const JsonFields& f) {
   if (!doc.is_object()) {
-    return f.Error<ImageDataset>("manifest", "the top level must be a JSON object with \"setup\", "
+    return f.Error("manifest", "the top level must be a JSON object with \"setup\", "
                                              "\"target\" and \"stations\"");
   }
   ImageDataset dataset;
   const StatusOr<std::string> setup =
       f.String(doc, "setup", "", "\"eye-in-hand\" or \"eye-to-hand\"");
-  if (!setup.ok()) return Forward<ImageDataset>(setup);
+  if (!setup.ok()) return setup.check;
   const std::optional<CameraSetup> s = StringToSetup(setup.value);
   if (!s) {
-    return f.Unsupported<ImageDataset>("setup", setup.value, "eye-in-hand, eye-to-hand");
+    return f.Unsupported("setup", setup.value, "eye-in-hand, eye-to-hand");
   }
   dataset.setup = *s;
 
   const auto target = doc.find("target");
   if (target == doc.end()) {
-    return f.Error<ImageDataset>("target", "missing (an object {\"type\": \"chessboard\", ...})");
+    return f.Error("target", "missing (an object {\"type\": \"chessboard\", ...})");
   }
   const StatusOr<Target> t = ParseTargetJson(*target, f);
-  if (!t.ok()) return Forward<ImageDataset>(t);
+  if (!t.ok()) return t.check;
   dataset.target = t.value;
 
   const auto camera = doc.find("camera");
   if (camera != doc.end() && !camera->is_null()) {
     const StatusOr<CameraModel> c = ParseCameraJson(*camera, f);
-    if (!c.ok()) return Forward<ImageDataset>(c);
+    if (!c.ok()) return c.check;
     dataset.camera = c.value;
   }
 
@@ -397,20 +383,20 @@ StatusOr<ImageDataset> ParseManifestDocument(const json& doc, const std::string&
   if (convention != doc.end() && !convention->is_null()) {
     const std::string known = "(known: base_from_flange, flange_from_base)";
     if (!convention->is_string()) {
-      return f.Error<ImageDataset>("robot_convention", "must be a string " + known);
+      return f.Error("robot_convention", "must be a string " + known);
     }
     const std::string name = convention->get<std::string>();
     if (name == "flange_from_base") {
       flange_from_base = true;
     } else if (name != "base_from_flange") {
-      return f.Unsupported<ImageDataset>("robot_convention", name,
+      return f.Unsupported("robot_convention", name,
                                          "base_from_flange, flange_from_base");
     }
   }
 
   const auto stations = doc.find("stations");
   if (stations == doc.end() || !stations->is_array() || stations->empty()) {
-    return f.Error<ImageDataset>(
+    return f.Error(
         "stations", std::string(stations == doc.end() ? "missing" : "must be a non-empty array") +
                         " ([{\"image\": path, \"robot\": 4x4}, ...])");
   }
@@ -418,27 +404,27 @@ StatusOr<ImageDataset> ParseManifestDocument(const json& doc, const std::string&
     const json& st = (*stations)[i];
     const std::string where = "stations[" + std::to_string(i) + "]";
     if (!st.is_object()) {
-      return f.Error<ImageDataset>(where, "must be an object {\"image\": path, \"robot\": 4x4}");
+      return f.Error(where, "must be an object {\"image\": path, \"robot\": 4x4}");
     }
     const StatusOr<std::string> image = f.String(st, "image", where, "a path to an image");
-    if (!image.ok()) return Forward<ImageDataset>(image);
+    if (!image.ok()) return image.check;
     if (image.value.empty() || image.value.find('\0') != std::string::npos) {
-      return f.Error<ImageDataset>(where + ".image", "must be a non-empty path");
+      return f.Error(where + ".image", "must be a non-empty path");
     }
     const auto robot = st.find("robot");
     if (robot == st.end()) {
-      return f.Error<ImageDataset>(where + ".robot", "missing (the flange pose, 4x4)");
+      return f.Error(where + ".robot", "missing (the flange pose, 4x4)");
     }
     const StatusOr<Eigen::Matrix4d> m = internal::ParseMatrix4Json(*robot, where + ".robot");
-    if (!m.ok()) return Fail<ImageDataset>(f.name() + ": " + m.check.message);
+    if (!m.ok()) return Fail(f.name() + ": " + m.check.message);
     ImageStation station;
     station.image = image.value;
     station.path = Resolve(base_dir, image.value);
     station.base_from_flange = BaseFromFlange(m.value, flange_from_base);
     dataset.stations.push_back(std::move(station));
   }
-  StatusOr<ImageDataset> out;
-  out.value = std::move(dataset);
+  ImageDataset out;
+  out = std::move(dataset);
   return out;
 }
 
@@ -450,14 +436,12 @@ class YamlFields {
  public:
   explicit YamlFields(std::string name) : name_(std::move(name)) {}
 
-  template <typename T>
-  StatusOr<T> Error(const std::string& where, const std::string& what) const {
-    return Fail<T>(name_ + ": " + (where.empty() ? "" : where + ": ") + what);
+  Check Error(const std::string& where, const std::string& what) const {
+    return Fail(name_ + ": " + (where.empty() ? "" : where + ": ") + what);
   }
-  template <typename T>
-  StatusOr<T> Unsupported(const std::string& where, const std::string& value,
-                          const std::string& known) const {
-    return Fail<T>(name_ + ": " + where + " " + Quote(value) + " is not supported (known: " +
+  Check Unsupported(const std::string& where, const std::string& value,
+                    const std::string& known) const {
+    return Fail(name_ + ": " + where + " " + Quote(value) + " is not supported (known: " +
                    known + ")");
   }
   const std::string& name() const { return name_; }
@@ -467,25 +451,25 @@ class YamlFields {
                                const std::string& prefix, const std::string& what) const {
     const YAML::Node node = map[key];
     if (!node.IsDefined() || node.IsNull()) {
-      return Fail<std::string>(name_ + ": " + (prefix.empty() ? "" : prefix + ": ") +
+      return Fail(name_ + ": " + (prefix.empty() ? "" : prefix + ": ") +
                                "missing key '" + key + "' (" + what + ")");
     }
-    if (!node.IsScalar()) return Error<std::string>(Join(prefix, key), "must be " + what);
-    StatusOr<std::string> out;
-    out.value = node.Scalar();
+    if (!node.IsScalar()) return Error(Join(prefix, key), "must be " + what);
+    std::string out;
+    out = node.Scalar();
     return out;
   }
 
   StatusOr<double> Number(const YAML::Node& map, const std::string& key,
                           const std::string& prefix) const {
     const StatusOr<std::string> s = Scalar(map, key, prefix, "a number");
-    if (!s.ok()) return Forward<double>(s);
+    if (!s.ok()) return s.check;
     const std::optional<double> v = ParseDouble(s.value);
     if (!v || !std::isfinite(*v)) {
-      return Error<double>(Join(prefix, key), "must be a finite number, got " + Quote(s.value));
+      return Error(Join(prefix, key), "must be a finite number, got " + Quote(s.value));
     }
-    StatusOr<double> out;
-    out.value = *v;
+    double out;
+    out = *v;
     return out;
   }
 
@@ -494,13 +478,13 @@ class YamlFields {
     const std::string range =
         "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
     const StatusOr<std::string> s = Scalar(map, key, prefix, range);
-    if (!s.ok()) return Forward<long long>(s);
+    if (!s.ok()) return s.check;
     const std::optional<long long> v = ParseInteger(s.value);
     if (!v || *v < lo || *v > hi) {
-      return Error<long long>(Join(prefix, key), "must be " + range + ", got " + Quote(s.value));
+      return Error(Join(prefix, key), "must be " + range + ", got " + Quote(s.value));
     }
-    StatusOr<long long> out;
-    out.value = *v;
+    long long out;
+    out = *v;
     return out;
   }
 
@@ -514,17 +498,17 @@ class YamlFields {
 
 StatusOr<YAML::Node> LoadYamlMap(const std::string& text, const YamlFields& f,
                                  const std::string& expected) {
-  StatusOr<YAML::Node> out;
+  YAML::Node out;
   if (text.size() > kMaxDatasetFileBytes) {
-    return f.Error<YAML::Node>("", "larger than the " + std::to_string(kMaxDatasetFileBytes) +
+    return f.Error("", "larger than the " + std::to_string(kMaxDatasetFileBytes) +
                                        " bytes a data set file may have");
   }
   try {
-    out.value = YAML::Load(text);
+    out = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    return f.Error<YAML::Node>("", std::string("malformed YAML: ") + e.what());
+    return f.Error("", std::string("malformed YAML: ") + e.what());
   }
-  if (!out.value.IsMap()) return f.Error<YAML::Node>("", "the top level must be a map of " + expected);
+  if (!out.IsMap()) return f.Error("", "the top level must be a map of " + expected);
   return out;
 }
 
@@ -533,13 +517,13 @@ const char* const kKnownFinders = "CharucoGridTargetFinder, ModifiedCircleGridTa
 StatusOr<Target> ParseTargetFinderYaml(const YAML::Node& doc, const YamlFields& f) {
   const YAML::Node finder = doc["target_finder"];
   if (!finder.IsDefined() || finder.IsNull()) {
-    return f.Error<Target>("", std::string("missing key 'target_finder' (a map with 'type': ") +
+    return f.Error("", std::string("missing key 'target_finder' (a map with 'type': ") +
                                    kKnownFinders + ")");
   }
-  if (!finder.IsMap()) return f.Error<Target>("target_finder", "must be a map with a 'type'");
+  if (!finder.IsMap()) return f.Error("target_finder", "must be a map with a 'type'");
   const StatusOr<std::string> type_name =
       f.Scalar(finder, "type", "target_finder", std::string("one of ") + kKnownFinders);
-  if (!type_name.ok()) return Forward<Target>(type_name);
+  if (!type_name.ok()) return type_name.check;
   std::string type = Trim(type_name.value);
   const std::string ns = "industrial_calibration::", plugin = "Plugin";
   if (type.rfind(ns, 0) == 0) type = type.substr(ns.size());
@@ -551,16 +535,16 @@ StatusOr<Target> ParseTargetFinderYaml(const YAML::Node& doc, const YamlFields& 
   if (type == "CharucoGridTargetFinder") {
     t.type = TargetType::kCharuco;
     const StatusOr<long long> rows = f.Integer(finder, "rows", "target_finder", 1, kMaxGridSize);
-    if (!rows.ok()) return Forward<Target>(rows);
+    if (!rows.ok()) return rows.check;
     const StatusOr<long long> cols = f.Integer(finder, "cols", "target_finder", 1, kMaxGridSize);
-    if (!cols.ok()) return Forward<Target>(cols);
+    if (!cols.ok()) return cols.check;
     const StatusOr<double> square = f.Number(finder, "chessboard_dim", "target_finder");
-    if (!square.ok()) return Forward<Target>(square);
+    if (!square.ok()) return square.check;
     const StatusOr<double> marker = f.Number(finder, "aruco_marker_dim", "target_finder");
-    if (!marker.ok()) return Forward<Target>(marker);
+    if (!marker.ok()) return marker.check;
     const StatusOr<std::string> dictionary =
         f.Scalar(finder, "dictionary", "target_finder", "OpenCV's dictionary id, e.g. 10");
-    if (!dictionary.ok()) return Forward<Target>(dictionary);
+    if (!dictionary.ok()) return dictionary.check;
     const std::optional<long long> id = ParseInteger(dictionary.value);
     std::optional<std::string> name;
     if (id) {
@@ -569,7 +553,7 @@ StatusOr<Target> ParseTargetFinderYaml(const YAML::Node& doc, const YamlFields& 
       name = Trim(dictionary.value);
     }
     if (!name) {
-      return f.Error<Target>("target_finder.dictionary",
+      return f.Error("target_finder.dictionary",
                              Quote(dictionary.value) +
                                  " is not one of OpenCV's predefined dictionaries (0 = "
                                  "DICT_4X4_50 ... 10 = DICT_6X6_250 ... 20 = DICT_APRILTAG_36h11)");
@@ -582,16 +566,16 @@ StatusOr<Target> ParseTargetFinderYaml(const YAML::Node& doc, const YamlFields& 
   } else if (type == "ModifiedCircleGridTargetFinder") {
     t.type = TargetType::kCircleGrid;
     const StatusOr<long long> rows = f.Integer(finder, "rows", "target_finder", 1, kMaxGridSize);
-    if (!rows.ok()) return Forward<Target>(rows);
+    if (!rows.ok()) return rows.check;
     const StatusOr<long long> cols = f.Integer(finder, "cols", "target_finder", 1, kMaxGridSize);
-    if (!cols.ok()) return Forward<Target>(cols);
+    if (!cols.ok()) return cols.check;
     const StatusOr<double> spacing = f.Number(finder, "spacing", "target_finder");
-    if (!spacing.ok()) return Forward<Target>(spacing);
+    if (!spacing.ok()) return spacing.check;
     const YAML::Node asymmetric = finder["asymmetric"];
     if (asymmetric.IsDefined() && asymmetric.IsScalar()) {
       bool value = false;
       if (YAML::convert<bool>::decode(asymmetric, value) && value) {
-        return f.Error<Target>("target_finder.asymmetric",
+        return f.Error("target_finder.asymmetric",
                                "an asymmetric modified circle grid is not supported (upstream's "
                                "ModifiedCircleGridTargetFinder is a symmetric grid)");
       }
@@ -600,12 +584,12 @@ StatusOr<Target> ParseTargetFinderYaml(const YAML::Node& doc, const YamlFields& 
     t.rows = static_cast<int>(rows.value);
     t.square = spacing.value;
   } else {
-    return f.Unsupported<Target>("target_finder.type", type_name.value, kKnownFinders);
+    return f.Unsupported("target_finder.type", type_name.value, kKnownFinders);
   }
   std::string error;
-  if (!t.IsValid(&error)) return f.Error<Target>("target_finder", error);
-  StatusOr<Target> out;
-  out.value = t;
+  if (!t.IsValid(&error)) return f.Error("target_finder", error);
+  Target out;
+  out = t;
   return out;
 }
 
@@ -613,84 +597,84 @@ StatusOr<ImageDataset> ParseCalData(const std::string& text, const std::string& 
                                     const YamlFields& f, const TextFileReader& read_pose_file) {
   const StatusOr<YAML::Node> loaded =
       LoadYamlMap(text, f, "data, target_finder, static_camera, ...");
-  if (!loaded.ok()) return Forward<ImageDataset>(loaded);
+  if (!loaded.ok()) return loaded.check;
   const YAML::Node& doc = loaded.value;
   ImageDataset dataset;
 
   const YAML::Node static_camera = doc["static_camera"];
   if (!static_camera.IsDefined() || static_camera.IsNull()) {
-    return f.Error<ImageDataset>("", "missing key 'static_camera' (true: the camera is fixed, "
+    return f.Error("", "missing key 'static_camera' (true: the camera is fixed, "
                                      "eye-to-hand; false: it is on the flange, eye-in-hand)");
   }
   bool is_static = false;
   if (!static_camera.IsScalar() || !YAML::convert<bool>::decode(static_camera, is_static)) {
-    return f.Error<ImageDataset>("static_camera", "must be true or false");
+    return f.Error("static_camera", "must be true or false");
   }
   dataset.setup = is_static ? CameraSetup::kEyeToHand : CameraSetup::kEyeInHand;
 
   const StatusOr<Target> target = ParseTargetFinderYaml(doc, f);
-  if (!target.ok()) return Forward<ImageDataset>(target);
+  if (!target.ok()) return target.check;
   dataset.target = target.value;
 
   const YAML::Node intrinsics = doc["intrinsics"];
   if (intrinsics.IsDefined() && !intrinsics.IsNull()) {
     if (!intrinsics.IsMap()) {
-      return f.Error<ImageDataset>("intrinsics", "must be a map {fx, fy, cx, cy}");
+      return f.Error("intrinsics", "must be a map {fx, fy, cx, cy}");
     }
     double v[4];
     const char* keys[4] = {"fx", "fy", "cx", "cy"};
     for (int k = 0; k < 4; ++k) {
       const StatusOr<double> n = f.Number(intrinsics, keys[k], "intrinsics");
-      if (!n.ok()) return Forward<ImageDataset>(n);
+      if (!n.ok()) return n.check;
       v[k] = n.value;
     }
     CameraModel camera;
     camera.K << v[0], 0.0, v[2], 0.0, v[1], v[3], 0.0, 0.0, 1.0;
     const Check valid = CheckCameraWithoutSize(camera);
-    if (!valid.ok()) return f.Error<ImageDataset>("intrinsics", valid.message);
+    if (!valid.ok()) return f.Error("intrinsics", valid.message);
     dataset.camera = camera;
   }
 
   const YAML::Node threshold = doc["homography_threshold"];
   if (threshold.IsDefined() && !threshold.IsNull()) {
     const StatusOr<double> t = f.Number(doc, "homography_threshold", "");
-    if (!t.ok()) return Forward<ImageDataset>(t);
+    if (!t.ok()) return t.check;
     if (!(t.value > 0.0)) {
-      return f.Error<ImageDataset>("homography_threshold", "must be > 0 (pixels)");
+      return f.Error("homography_threshold", "must be > 0 (pixels)");
     }
     dataset.homography_threshold_px = t.value;
   }
 
   const YAML::Node data = doc["data"];
   if (!data.IsDefined() || data.IsNull()) {
-    return f.Error<ImageDataset>("", "missing key 'data' (a list of {image, pose})");
+    return f.Error("", "missing key 'data' (a list of {image, pose})");
   }
   if (!data.IsSequence() || data.size() == 0) {
-    return f.Error<ImageDataset>("data", "must be a non-empty list of {image, pose}");
+    return f.Error("data", "must be a non-empty list of {image, pose}");
   }
   size_t i = 0;
   for (const YAML::Node& entry : data) {
     const std::string where = "data[" + std::to_string(i) + "]";
-    if (!entry.IsMap()) return f.Error<ImageDataset>(where, "must be a map {image, pose}");
+    if (!entry.IsMap()) return f.Error(where, "must be a map {image, pose}");
     const StatusOr<std::string> image = f.Scalar(entry, "image", where, "a path to an image");
-    if (!image.ok()) return Forward<ImageDataset>(image);
+    if (!image.ok()) return image.check;
     const StatusOr<std::string> pose = f.Scalar(entry, "pose", where, "a path to a pose file");
-    if (!pose.ok()) return Forward<ImageDataset>(pose);
+    if (!pose.ok()) return pose.check;
     for (const auto* p : {&image, &pose}) {
       if (p->value.empty() || p->value.find('\0') != std::string::npos) {
-        return f.Error<ImageDataset>(where + (p == &image ? ".image" : ".pose"),
+        return f.Error(where + (p == &image ? ".image" : ".pose"),
                                      "must be a non-empty path");
       }
     }
     const std::string pose_path = Resolve(base_dir, pose.value);
     const StatusOr<std::string> pose_text = read_pose_file(pose_path);
-    if (!pose_text.ok()) return f.Error<ImageDataset>(where + ".pose", pose_text.check.message);
+    if (!pose_text.ok()) return f.Error(where + ".pose", pose_text.check.message);
     const StatusOr<Rigid3> base_from_flange = [&] {
       StatusOr<Rigid3> p = ParseIndustrialCalibrationPose(pose_text.value, pose.value);
       if (!p.ok()) p.check.message += " (" + where + ".pose of " + f.name() + ")";
       return p;
     }();
-    if (!base_from_flange.ok()) return Fail<ImageDataset>(base_from_flange.check.message);
+    if (!base_from_flange.ok()) return Fail(base_from_flange.check.message);
     ImageStation station;
     station.image = image.value;
     station.path = Resolve(base_dir, image.value);
@@ -698,30 +682,30 @@ StatusOr<ImageDataset> ParseCalData(const std::string& text, const std::string& 
     dataset.stations.push_back(std::move(station));
     ++i;
   }
-  StatusOr<ImageDataset> out;
-  out.value = std::move(dataset);
+  ImageDataset out;
+  out = std::move(dataset);
   return out;
 }
 
 StatusOr<Rigid3> ParsePose(const std::string& text, const YamlFields& f) {
   const StatusOr<YAML::Node> loaded = LoadYamlMap(text, f, "x, y, z, qx, qy, qz, qw");
-  if (!loaded.ok()) return Forward<Rigid3>(loaded);
+  if (!loaded.ok()) return loaded.check;
   double v[7];
   const char* keys[7] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
   for (int k = 0; k < 7; ++k) {
     const StatusOr<double> n = f.Number(loaded.value, keys[k], "");
-    if (!n.ok()) return Forward<Rigid3>(n);
+    if (!n.ok()) return n.check;
     v[k] = n.value;
   }
   const double x = v[3], y = v[4], z = v[5], w = v[6];
   // A quaternion off unit norm is rejected past the rotation tolerance.
   const std::string where = f.name() + ": quaternion (qx, qy, qz, qw)";
   const StatusOr<Eigen::Matrix3d> R = QuaternionToRotation(w, x, y, z, where);
-  if (!R.ok()) return Fail<Rigid3>(R.check.message);
-  StatusOr<Rigid3> out;
-  out.value = Rigid3(R.value, Eigen::Vector3d(v[0], v[1], v[2]));
-  const Check c = CheckRigid(out.value, where);
-  if (!c.ok()) return Fail<Rigid3>(c.message);
+  if (!R.ok()) return Fail(R.check.message);
+  Rigid3 out;
+  out = Rigid3(R.value, Eigen::Vector3d(v[0], v[1], v[2]));
+  const Check c = CheckRigid(out, where);
+  if (!c.ok()) return Fail(c.message);
   return out;
 }
 
@@ -765,16 +749,16 @@ StatusOr<ImageDataset> ReadRwhecDirectory(const std::string& dir) {
   const std::string robot_file = (root / "robot_cali.txt").string();
   const StatusOr<std::string> object_text = ReadBoundedFile(object_file);
   if (!object_text.ok()) {
-    return Fail<ImageDataset>(dir + ": RWHEC data set: " + object_text.check.message);
+    return Fail(dir + ": RWHEC data set: " + object_text.check.message);
   }
   const StatusOr<Target> target = ParseRwhecCalibrationObject(object_text.value, object_file);
-  if (!target.ok()) return Forward<ImageDataset>(target);
+  if (!target.ok()) return target.check;
   const StatusOr<std::string> robot_text = ReadBoundedFile(robot_file);
   if (!robot_text.ok()) {
-    return Fail<ImageDataset>(dir + ": RWHEC data set: " + robot_text.check.message);
+    return Fail(dir + ": RWHEC data set: " + robot_text.check.message);
   }
   const StatusOr<std::vector<Rigid3>> poses = ParseRwhecRobotPoses(robot_text.value, robot_file);
-  if (!poses.ok()) return Forward<ImageDataset>(poses);
+  if (!poses.ok()) return poses.check;
 
   const fs::path images = root / "images";
   std::error_code ec;
@@ -786,14 +770,14 @@ StatusOr<ImageDataset> ReadRwhecDirectory(const std::string& dir) {
     if (it->is_directory(type_ec)) cameras.push_back(name);
   }
   if (ec) {
-    return Fail<ImageDataset>(images.string() + ": cannot list the folder of camera folders (" +
+    return Fail(images.string() + ": cannot list the folder of camera folders (" +
                               ec.message() + ")");
   }
   std::sort(cameras.begin(), cameras.end(), RwhecOrder);
   if (cameras.size() != 1) {
     std::string list;
     for (const std::string& c : cameras) list += (list.empty() ? "" : ", ") + Quote(c);
-    return Fail<ImageDataset>(
+    return Fail(
         images.string() + ": " +
         (cameras.empty() ? std::string("no camera folder (images/camera0/ with the images)")
                          : std::to_string(cameras.size()) + " camera folders (" + list +
@@ -809,12 +793,12 @@ StatusOr<ImageDataset> ReadRwhecDirectory(const std::string& dir) {
     names.push_back(name);
   }
   if (ec) {
-    return Fail<ImageDataset>(camera_dir.string() + ": cannot list the images (" + ec.message() +
+    return Fail(camera_dir.string() + ": cannot list the images (" + ec.message() +
                               ")");
   }
   std::sort(names.begin(), names.end(), RwhecOrder);
   if (names.size() != poses.value.size()) {
-    return Fail<ImageDataset>(robot_file + ": " + std::to_string(poses.value.size()) +
+    return Fail(robot_file + ": " + std::to_string(poses.value.size()) +
                               " robot poses, but " + camera_dir.string() + " holds " +
                               std::to_string(names.size()) + " images; they must match one to one");
   }
@@ -828,8 +812,8 @@ StatusOr<ImageDataset> ReadRwhecDirectory(const std::string& dir) {
     station.base_from_flange = poses.value[i];
     dataset.stations.push_back(std::move(station));
   }
-  StatusOr<ImageDataset> out;
-  out.value = std::move(dataset);
+  ImageDataset out;
+  out = std::move(dataset);
   return out;
 }
 
@@ -894,7 +878,7 @@ StatusOr<ImageDataset> ParseImageManifestJson(const std::string& text, const std
                                               const std::string& name) {
   const JsonFields f(name);
   if (text.size() > kMaxDatasetFileBytes) {
-    return Fail<ImageDataset>(name + ": larger than the " + std::to_string(kMaxDatasetFileBytes) +
+    return Fail(name + ": larger than the " + std::to_string(kMaxDatasetFileBytes) +
                               " bytes a data set file may have");
   }
   try {
@@ -902,11 +886,11 @@ StatusOr<ImageDataset> ParseImageManifestJson(const std::string& text, const std
     try {
       doc = json::parse(text);
     } catch (const json::exception& e) {
-      return Fail<ImageDataset>(name + ": malformed JSON: " + internal::JsonErrorMessage(e));
+      return Fail(name + ": malformed JSON: " + internal::JsonErrorMessage(e));
     }
     return ParseManifestDocument(doc, base_dir, f);
   } catch (const std::exception& e) {
-    return Fail<ImageDataset>(name + ": cannot read the manifest: " + e.what());
+    return Fail(name + ": cannot read the manifest: " + e.what());
   }
 }
 
@@ -917,7 +901,7 @@ StatusOr<ImageDataset> ParseIndustrialCalibrationYaml(const std::string& text,
   try {
     return ParseCalData(text, base_dir, YamlFields(name), read_pose_file);
   } catch (const std::exception& e) {
-    return Fail<ImageDataset>(name + ": cannot read the file: " + e.what());
+    return Fail(name + ": cannot read the file: " + e.what());
   }
 }
 
@@ -925,12 +909,12 @@ StatusOr<Rigid3> ParseIndustrialCalibrationPose(const std::string& text, const s
   try {
     return ParsePose(text, YamlFields(name));
   } catch (const std::exception& e) {
-    return Fail<Rigid3>(name + ": cannot read the pose: " + e.what());
+    return Fail(name + ": cannot read the pose: " + e.what());
   }
 }
 
 StatusOr<Target> ParseRwhecCalibrationObject(const std::string& text, const std::string& name) {
-  if (text.size() > kMaxDatasetFileBytes) return Fail<Target>(name + ": file too large");
+  if (text.size() > kMaxDatasetFileBytes) return Fail(name + ": file too large");
   const std::vector<std::string> tokens = Tokens(text);
   double side[2] = {0.0, 0.0};
   long long count[2] = {0, 0};
@@ -939,29 +923,29 @@ StatusOr<Target> ParseRwhecCalibrationObject(const std::string& text, const std:
   for (int k = 0; k < 2; ++k) {
     const std::optional<std::string> s = TaggedValue(tokens, side_tags[k]);
     if (!s) {
-      return Fail<Target>(name + ": missing '" + side_tags[k] +
+      return Fail(name + ": missing '" + side_tags[k] +
                           " <value>' (the side of a square, in the robot's length unit)");
     }
     const std::optional<double> v = ParseDouble(*s);
     if (!v || !std::isfinite(*v)) {
-      return Fail<Target>(name + ": " + side_tags[k] + ": " + Quote(*s) + " is not a number");
+      return Fail(name + ": " + side_tags[k] + ": " + Quote(*s) + " is not a number");
     }
     side[k] = *v;
     const std::optional<std::string> c = TaggedValue(tokens, count_tags[k]);
     if (!c) {
-      return Fail<Target>(name + ": missing '" + count_tags[k] +
+      return Fail(name + ": missing '" + count_tags[k] +
                           " <value>' (inner corners per " +
                           (k == 0 ? "column" : "row") + ")");
     }
     const std::optional<long long> n = ParseInteger(*c);
     if (!n || *n < 1 || *n > kMaxGridSize) {
-      return Fail<Target>(name + ": " + count_tags[k] + ": " + Quote(*c) +
+      return Fail(name + ": " + count_tags[k] + ": " + Quote(*c) +
                           " is not an integer from 1 to " + std::to_string(kMaxGridSize));
     }
     count[k] = *n;
   }
   if (std::abs(side[0] - side[1]) > 1e-9 * std::max(std::abs(side[0]), std::abs(side[1]))) {
-    return Fail<Target>(name + ": chess_mm_height " + std::to_string(side[0]) +
+    return Fail(name + ": chess_mm_height " + std::to_string(side[0]) +
                         " differs from chess_mm_width " + std::to_string(side[1]) +
                         "; only square chessboard squares are supported");
   }
@@ -971,37 +955,37 @@ StatusOr<Target> ParseRwhecCalibrationObject(const std::string& text, const std:
   t.rows = static_cast<int>(count[0]);
   t.square = side[1];
   std::string error;
-  if (!t.IsValid(&error)) return Fail<Target>(name + ": " + error);
-  StatusOr<Target> out;
-  out.value = t;
+  if (!t.IsValid(&error)) return Fail(name + ": " + error);
+  Target out;
+  out = t;
   return out;
 }
 
 StatusOr<std::vector<Rigid3>> ParseRwhecRobotPoses(const std::string& text,
                                                    const std::string& name) {
   using Poses = std::vector<Rigid3>;
-  if (text.size() > kMaxDatasetFileBytes) return Fail<Poses>(name + ": file too large");
+  if (text.size() > kMaxDatasetFileBytes) return Fail(name + ": file too large");
   const std::vector<std::string> tokens = Tokens(text);
-  if (tokens.empty()) return Fail<Poses>(name + ": empty (the count N, then N 4x4 matrices)");
+  if (tokens.empty()) return Fail(name + ": empty (the count N, then N 4x4 matrices)");
   const std::optional<long long> n = ParseInteger(tokens[0]);
   if (!n || *n < 1 || *n > kMaxRwhecMatrices) {
-    return Fail<Poses>(name + ": the first number must be the count of matrices (1 to " +
+    return Fail(name + ": the first number must be the count of matrices (1 to " +
                        std::to_string(kMaxRwhecMatrices) + "), got " + Quote(tokens[0]));
   }
   const size_t expected = 1 + 16 * static_cast<size_t>(*n);
   if (tokens.size() < expected) {
-    return Fail<Poses>(name + ": announces " + std::to_string(*n) + " matrices but ends in matrix[" +
+    return Fail(name + ": announces " + std::to_string(*n) + " matrices but ends in matrix[" +
                        std::to_string((tokens.size() - 1) / 16) + "] (" +
                        std::to_string(tokens.size() - 1) + " numbers, need " +
                        std::to_string(expected - 1) + ")");
   }
   if (tokens.size() > expected) {
-    return Fail<Poses>(name + ": announces " + std::to_string(*n) + " matrices but holds " +
+    return Fail(name + ": announces " + std::to_string(*n) + " matrices but holds " +
                        std::to_string(tokens.size() - expected) +
                        " more numbers after them; is the count right?");
   }
-  StatusOr<Poses> out;
-  out.value.reserve(static_cast<size_t>(*n));
+  Poses out;
+  out.reserve(static_cast<size_t>(*n));
   for (long long i = 0; i < *n; ++i) {
     const std::string where = name + ": matrix[" + std::to_string(i) + "]";
     Eigen::Matrix4d m;
@@ -1010,15 +994,15 @@ StatusOr<std::vector<Rigid3>> ParseRwhecRobotPoses(const std::string& text,
         const std::string& token = tokens[1 + 16 * i + 4 * r + c];
         const std::optional<double> v = ParseDouble(token);
         if (!v) {
-          return Fail<Poses>(where + "[" + std::to_string(r) + "][" + std::to_string(c) + "]: " +
+          return Fail(where + "[" + std::to_string(r) + "][" + std::to_string(c) + "]: " +
                              Quote(token) + " is not a number");
         }
         m(r, c) = *v;
       }
     }
     const Check valid = CheckHomogeneous(m, where);
-    if (!valid.ok()) return Fail<Poses>(valid.message);
-    out.value.push_back(BaseFromFlange(m, /*flange_from_base=*/true));
+    if (!valid.ok()) return Fail(valid.message);
+    out.push_back(BaseFromFlange(m, /*flange_from_base=*/true));
   }
   return out;
 }
@@ -1030,29 +1014,29 @@ StatusOr<ImageDataset> ReadImageDataset(const std::string& path) {
         return ReadRwhecDirectory(path);
       case ImageDatasetFormat::kIndustrialCalibration: {
         const StatusOr<std::string> text = ReadBoundedFile(path);
-        if (!text.ok()) return Fail<ImageDataset>(text.check.message);
+        if (!text.ok()) return Fail(text.check.message);
         const std::string base = fs::path(path).parent_path().string();
         return ParseIndustrialCalibrationYaml(text.value, base, path, ReadBoundedFile);
       }
       case ImageDatasetFormat::kManifestJson: {
         const StatusOr<std::string> text = ReadBoundedFile(path);
-        if (!text.ok()) return Fail<ImageDataset>(text.check.message);
+        if (!text.ok()) return Fail(text.check.message);
         const std::string base = path == "-" ? "" : fs::path(path).parent_path().string();
         return ParseImageManifestJson(text.value, base, path == "-" ? "<stdin>" : path);
       }
     }
   } catch (const std::exception& e) {
-    return Fail<ImageDataset>(path + ": cannot read the data set: " + e.what());
+    return Fail(path + ": cannot read the data set: " + e.what());
   }
-  return Fail<ImageDataset>(path + ": unknown format");
+  return Fail(path + ": unknown format");
 }
 
 StatusOr<std::vector<cv::Mat>> LoadImages(const ImageDataset& dataset, int threads) {
   using Images = std::vector<cv::Mat>;
   const size_t n = dataset.stations.size();
-  if (n == 0) return Fail<Images>("the data set has no stations");
-  StatusOr<Images> out;
-  out.value.resize(n);
+  if (n == 0) return Fail("the data set has no stations");
+  Images out;
+  out.resize(n);
   std::vector<std::string> errors(n);
   const auto load = [&](size_t i) {
     const ImageStation& station = dataset.stations[i];
@@ -1070,11 +1054,11 @@ StatusOr<std::vector<cv::Mat>> LoadImages(const ImageDataset& dataset, int threa
       return;
     }
     try {
-      out.value[i] = cv::imread(station.path, cv::IMREAD_ANYCOLOR | cv::IMREAD_IGNORE_ORIENTATION);
+      out[i] = cv::imread(station.path, cv::IMREAD_ANYCOLOR | cv::IMREAD_IGNORE_ORIENTATION);
     } catch (const std::exception&) {
-      out.value[i] = cv::Mat();
+      out[i] = cv::Mat();
     }
-    if (out.value[i].empty()) {
+    if (out[i].empty()) {
       errors[i] = where + ": cannot be read as an image (unreadable, or not a format OpenCV decodes)";
     }
   };
@@ -1097,18 +1081,16 @@ StatusOr<std::vector<cv::Mat>> LoadImages(const ImageDataset& dataset, int threa
   for (std::thread& t : pool) t.join();
 
   for (size_t i = 0; i < n; ++i) {
-    if (!errors[i].empty()) return Fail<Images>(errors[i]);
+    if (!errors[i].empty()) return Fail(errors[i]);
   }
-  const Check same = CheckSameSize(out.value, [&](size_t i) { return StationName(dataset, i); });
+  const Check same = CheckSameSize(out, [&](size_t i) { return StationName(dataset, i); });
   if (!same.ok()) {
-    out.check = same;
-    return out;
+    return same;
   }
   if (dataset.camera) {
-    const Check size = CheckCameraSize(*dataset.camera, out.value[0], StationName(dataset, 0));
+    const Check size = CheckCameraSize(*dataset.camera, out[0], StationName(dataset, 0));
     if (!size.ok()) {
-      out.check = size;
-      return out;
+      return size;
     }
   }
   return out;
@@ -1117,17 +1099,14 @@ StatusOr<std::vector<cv::Mat>> LoadImages(const ImageDataset& dataset, int threa
 StatusOr<CameraModel> CameraWithImageSize(const CameraModel& camera,
                                           const std::vector<cv::Mat>& images) {
   if (images.empty() || images[0].empty()) {
-    return Fail<CameraModel>("no images to take the camera's image size from");
+    return Fail("no images to take the camera's image size from");
   }
   const auto name = [](size_t i) { return "stations[" + std::to_string(i) + "]"; };
-  StatusOr<CameraModel> out;
-  out.check = CheckSameSize(images, name);
-  if (!out.ok()) return out;
-  out.check = CheckCameraSize(camera, images[0], name(0));
-  if (!out.ok()) return out;
-  out.value = camera;
-  out.value.width = images[0].cols;
-  out.value.height = images[0].rows;
+  if (const Check same = CheckSameSize(images, name); !same.ok()) return same;
+  if (const Check size = CheckCameraSize(camera, images[0], name(0)); !size.ok()) return size;
+  CameraModel out = camera;
+  out.width = images[0].cols;
+  out.height = images[0].rows;
   return out;
 }
 

@@ -279,9 +279,7 @@ static_camera: false
 TEST_F(DatasetIo, IndustrialCalibrationErrorsNameTheFileAndKey) {
   const std::string good_pose = "{x: 1, y: 2, z: 3, qx: 0, qy: 0, qz: 0, qw: 1}";
   const auto read_pose = [&](const std::string&) {
-    StatusOr<std::string> s;
-    s.value = good_pose;
-    return s;
+    return StatusOr<std::string>(std::string(good_pose));
   };
   const std::string finder =
       "target_finder: {type: CharucoGridTargetFinder, rows: 7, cols: 5, chessboard_dim: 0.036, "
@@ -330,9 +328,7 @@ TEST_F(DatasetIo, IndustrialCalibrationErrorsNameTheFileAndKey) {
                         {"poses/7.yaml: quaternion (qx, qy, qz, qw): rotation block is not a rotation"}));
   EXPECT_TRUE(FailsWith(pose("{x: 1, y: 2, z: 3, qx: 0, qy: 0, qz: 0, qw: 0}"), {"not a rotation"}));
   const auto bad_pose = [&](const std::string&) {
-    StatusOr<std::string> s;
-    s.value = "{x: 1}";
-    return s;
+    return StatusOr<std::string>(std::string("{x: 1}"));
   };
   EXPECT_TRUE(FailsWith(ParseIndustrialCalibrationYaml(data + finder + "static_camera: true\n", "",
                                                        "cal_data.yaml", bad_pose),

@@ -26,45 +26,40 @@ Check Invalid(const std::string& message) {
 }
 
 StatusOr<NoiseLevel> ParseNoiseLevel(const json& j, const std::string& where) {
-  StatusOr<NoiseLevel> out;
+  NoiseLevel out;
   if (!j.is_object()) {
-    out.check = Invalid(where + ": must be an object {\"rotation_deg\": s, \"translation\": s}");
-    return out;
+    return Invalid(where + ": must be an object {\"rotation_deg\": s, \"translation\": s}");
   }
   double values[2] = {0.0, 0.0};
   const char* keys[2] = {"rotation_deg", "translation"};
   for (int k = 0; k < 2; ++k) {
     const auto it = j.find(keys[k]);
     if (it == j.end() || !it->is_number()) {
-      out.check = Invalid(where + "." + keys[k] + ": missing or not a number");
-      return out;
+      return Invalid(where + "." + keys[k] + ": missing or not a number");
     }
     values[k] = it->get<double>();
     if (!std::isfinite(values[k]) || values[k] < 0.0) {
-      out.check = Invalid(where + "." + keys[k] + ": must be a finite number >= 0");
-      return out;
+      return Invalid(where + "." + keys[k] + ": must be a finite number >= 0");
     }
   }
-  out.value.rotation_rad = values[0] * kRadPerDeg;
-  out.value.translation = values[1];
+  out.rotation_rad = values[0] * kRadPerDeg;
+  out.translation = values[1];
   return out;
 }
 
 StatusOr<NoiseModel> ParseNoiseModel(const json& noise) {
-  StatusOr<NoiseModel> out;
+  NoiseModel out;
   if (!noise.is_object()) {
-    out.check = Invalid("noise: must be an object {\"A\": {...}, \"B\": {...}}");
-    return out;
+    return Invalid("noise: must be an object {\"A\": {...}, \"B\": {...}}");
   }
   for (const char* side : {"A", "B"}) {
     const auto s = noise.find(side);
     if (s == noise.end()) continue;  // a side left out is exact
     const StatusOr<NoiseLevel> level = ParseNoiseLevel(*s, std::string("noise.") + side);
     if (!level.ok()) {
-      out.check = level.check;
-      return out;
+      return level.check;
     }
-    (side[0] == 'A' ? out.value.A : out.value.B) = level.value;
+    (side[0] == 'A' ? out.A : out.B) = level.value;
   }
   return out;
 }
@@ -143,88 +138,78 @@ json DiagnosticsToJson(const Diagnostics& d) {
 }  // namespace
 
 StatusOr<Problem> ParseProblemJson(const std::string& text) {
-  StatusOr<Problem> out;
+  Problem out;
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    out.check = Invalid("malformed JSON: " + internal::JsonErrorMessage(e));
-    return out;
+    return Invalid("malformed JSON: " + internal::JsonErrorMessage(e));
   }
   if (!doc.is_object()) {
-    out.check = Invalid("input: the top level must be a JSON object with a \"pairs\" array");
-    return out;
+    return Invalid("input: the top level must be a JSON object with a \"pairs\" array");
   }
   const auto pairs = doc.find("pairs");
   if (pairs == doc.end() || !pairs->is_array()) {
-    out.check = Invalid("input: missing \"pairs\": an array of {\"A\": 4x4, \"B\": 4x4}");
-    return out;
+    return Invalid("input: missing \"pairs\": an array of {\"A\": 4x4, \"B\": 4x4}");
   }
   for (size_t i = 0; i < pairs->size(); ++i) {
     const json& p = (*pairs)[i];
     const std::string where = "pairs[" + std::to_string(i) + "]";
     if (!p.is_object()) {
-      out.check = Invalid(where + ": must be an object {\"A\": 4x4, \"B\": 4x4}");
-      return out;
+      return Invalid(where + ": must be an object {\"A\": 4x4, \"B\": 4x4}");
     }
     PosePair pair;
     for (const char* key : {"A", "B"}) {
       const auto m = p.find(key);
       if (m == p.end()) {
-        out.check = Invalid(where + ": missing \"" + key + "\"");
-        return out;
+        return Invalid(where + ": missing \"" + key + "\"");
       }
       const StatusOr<Eigen::Matrix4d> matrix = internal::ParseMatrix4Json(*m, where + "." + key);
       if (!matrix.ok()) {
-        out.check = matrix.check;
-        return out;
+        return matrix.check;
       }
       (key[0] == 'A' ? pair.A : pair.B) = Rigid3::FromMatrix(matrix.value);
     }
-    out.value.pairs.push_back(pair);
+    out.pairs.push_back(pair);
   }
   const auto noise = doc.find("noise");
   if (noise != doc.end() && !noise->is_null()) {
     const StatusOr<NoiseModel> model = ParseNoiseModel(*noise);
     if (!model.ok()) {
-      out.check = model.check;
-      return out;
+      return model.check;
     }
-    out.value.noise = model.value;
+    out.noise = model.value;
   }
   return out;
 }
 
 StatusOr<NoiseModel> ParseNoiseJson(const std::string& text) {
-  StatusOr<NoiseModel> out;
+  NoiseModel out;
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    out.check = Invalid("noise: malformed JSON: " + internal::JsonErrorMessage(e));
-    return out;
+    return Invalid("noise: malformed JSON: " + internal::JsonErrorMessage(e));
   }
   return ParseNoiseModel(doc);
 }
 
 StatusOr<std::string> ReadTextFile(const std::string& path) {
-  StatusOr<std::string> out;
+  std::string out;
   if (path == "-") {
-    out.value.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    out.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
     return out;
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    out.check = Invalid("cannot read '" + path + "': " + std::strerror(errno));
-    return out;
+    return Invalid("cannot read '" + path + "': " + std::strerror(errno));
   }
   std::ostringstream s;
   s << in.rdbuf();
   if (in.bad()) {
-    out.check = Invalid("cannot read '" + path + "': read error");
-    return out;
+    return Invalid("cannot read '" + path + "': read error");
   }
-  out.value = s.str();
+  out = s.str();
   return out;
 }
 

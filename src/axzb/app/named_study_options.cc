@@ -5,12 +5,11 @@
 namespace axzb {
 
 StatusOr<StudyOptions> ToStudyOptions(const NamedStudyOptions& named) {
-  StatusOr<StudyOptions> out;
-  auto fail = [&out](const std::string& message) {
-    out.check = Check::Fail(Status::kInvalidOptions, message);
-    return out;
+  StudyOptions out;
+  auto fail = [](const std::string& message) {
+    return Check::Fail(Status::kInvalidOptions, message);
   };
-  StudyOptions& o = out.value;
+  StudyOptions& o = out;
   o.trials = named.trials;
   o.stations = named.stations;
   o.seed = named.seed;

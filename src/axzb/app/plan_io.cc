@@ -17,12 +17,7 @@ using nlohmann::json;
 
 namespace {
 
-template <typename T>
-StatusOr<T> Fail(const std::string& message) {
-  StatusOr<T> out;
-  out.check = Check::Fail(Status::kInvalidInput, message);
-  return out;
-}
+Check Fail(const std::string& message) { return Check::Fail(Status::kInvalidInput, message); }
 
 json MatrixJson(const Eigen::Matrix4d& m) {
   json rows = json::array();
@@ -33,14 +28,13 @@ json MatrixJson(const Eigen::Matrix4d& m) {
 // A required or optional 4x4 rigid transform under `key`.
 StatusOr<Rigid3> RigidAt(const json& doc, const char* key, const std::string& name) {
   const auto it = doc.find(key);
-  if (it == doc.end()) return Fail<Rigid3>(name + ": " + key + ": missing (a 4x4 rigid transform)");
+  if (it == doc.end()) return Fail(name + ": " + key + ": missing (a 4x4 rigid transform)");
   const StatusOr<Eigen::Matrix4d> m = internal::ParseMatrix4Json(*it, key);
-  if (!m.ok()) return Fail<Rigid3>(name + ": " + m.check.message);
-  StatusOr<Rigid3> out;
-  out.value = Rigid3::FromMatrix(m.value);
-  out.check = CheckRigid(out.value, key);
-  if (!out.check.ok()) out.check.message = name + ": " + out.check.message;
-  out.value.rotation = ProjectToSO3(out.value.rotation);
+  if (!m.ok()) return Fail(name + ": " + m.check.message);
+  Rigid3 out = Rigid3::FromMatrix(m.value);
+  const Check rigid = CheckRigid(out, key);
+  if (!rigid.ok()) return Check::Fail(rigid.status, name + ": " + rigid.message);
+  out.rotation = ProjectToSO3(out.rotation);
   return out;
 }
 
@@ -59,10 +53,10 @@ StatusOr<Problem> PairsAndNoise(const json& doc, const std::string& name) {
 StatusOr<double> NumberAt(const json& object, const char* key, const std::string& where) {
   const auto it = object.find(key);
   if (it == object.end() || !it->is_number() || !std::isfinite(it->get<double>())) {
-    return Fail<double>(where + "." + key + ": missing or not a finite number");
+    return Fail(where + "." + key + ": missing or not a finite number");
   }
-  StatusOr<double> out;
-  out.value = it->get<double>();
+  double out;
+  out = it->get<double>();
   return out;
 }
 
@@ -70,24 +64,24 @@ StatusOr<Robot> ParseRobot(const json& j, const std::string& name) {
   if (j.is_string()) {
     const std::optional<Robot> robot = BuiltInRobot(j.get<std::string>());
     if (!robot) {
-      return Fail<Robot>(name + ": robot: '" + j.get<std::string>() +
+      return Fail(name + ": robot: '" + j.get<std::string>() +
                          "' is not a built-in robot (known: puma560, ur5; or give {\"dh\": [...]})");
     }
-    StatusOr<Robot> out;
-    out.value = *robot;
+    Robot out;
+    out = *robot;
     return out;
   }
-  if (!j.is_object()) return Fail<Robot>(name + ": robot: must be a name or {\"dh\": [...]}");
+  if (!j.is_object()) return Fail(name + ": robot: must be a name or {\"dh\": [...]}");
   Robot robot;
   robot.name = j.value("name", std::string("dh"));
   const auto dh = j.find("dh");
   if (dh == j.end() || !dh->is_array() || dh->empty()) {
-    return Fail<Robot>(name + ": robot.dh: must be a non-empty array of joints");
+    return Fail(name + ": robot.dh: must be a non-empty array of joints");
   }
   for (size_t k = 0; k < dh->size(); ++k) {
     const std::string where = name + ": robot.dh[" + std::to_string(k) + "]";
     const json& joint = (*dh)[k];
-    if (!joint.is_object()) return Fail<Robot>(where + ": must be an object");
+    if (!joint.is_object()) return Fail(where + ": must be an object");
     DhJoint dj;
     double* fields[] = {&dj.alpha_rad, &dj.a, &dj.d, &dj.theta_offset_rad, &dj.min_rad, &dj.max_rad};
     const char* keys[] = {"alpha_deg", "a", "d", "theta_offset_deg", "min_deg", "max_deg"};
@@ -95,15 +89,15 @@ StatusOr<Robot> ParseRobot(const json& j, const std::string& name) {
       const bool optional = f == 3;
       if (optional && joint.find(keys[f]) == joint.end()) continue;
       const StatusOr<double> v = NumberAt(joint, keys[f], where);
-      if (!v.ok()) return Fail<Robot>(v.check.message);
+      if (!v.ok()) return Fail(v.check.message);
       const bool angle = f == 0 || f >= 3;
       *fields[f] = angle ? v.value * kRadPerDeg : v.value;
     }
-    if (!(dj.min_rad <= dj.max_rad)) return Fail<Robot>(where + ": min_deg must be <= max_deg");
+    if (!(dj.min_rad <= dj.max_rad)) return Fail(where + ": min_deg must be <= max_deg");
     robot.joints.push_back(dj);
   }
-  StatusOr<Robot> out;
-  out.value = robot;
+  Robot out;
+  out = robot;
   return out;
 }
 
@@ -111,11 +105,11 @@ StatusOr<long long> IntegerAt(const json& doc, const char* key, const std::strin
                               long long lo, long long hi) {
   const auto it = doc.find(key);
   if (!it->is_number_integer() || it->get<long long>() < lo || it->get<long long>() > hi) {
-    return Fail<long long>(name + ": " + key + ": must be an integer from " + std::to_string(lo) +
+    return Fail(name + ": " + key + ": must be an integer from " + std::to_string(lo) +
                            " to " + std::to_string(hi));
   }
-  StatusOr<long long> out;
-  out.value = it->get<long long>();
+  long long out;
+  out = it->get<long long>();
   return out;
 }
 
@@ -146,92 +140,92 @@ StatusOr<PlanRequest> ParsePlanJson(const std::string& text, const std::string& 
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    return Fail<PlanRequest>(name + ": malformed JSON: " + internal::JsonErrorMessage(e));
+    return Fail(name + ": malformed JSON: " + internal::JsonErrorMessage(e));
   }
   if (!doc.is_object()) {
-    return Fail<PlanRequest>(name + ": the top level must be a JSON object with \"X\", \"Z\", "
+    return Fail(name + ": the top level must be a JSON object with \"X\", \"Z\", "
                                     "\"noise\" and \"candidates\"");
   }
-  StatusOr<PlanRequest> out;
-  PlanRequest& r = out.value;
+  PlanRequest out;
+  PlanRequest& r = out;
   for (const char* key : {"X", "Z"}) {
     const StatusOr<Rigid3> t = RigidAt(doc, key, name);
-    if (!t.ok()) return Fail<PlanRequest>(t.check.message);
+    if (!t.ok()) return Fail(t.check.message);
     (key[0] == 'X' ? r.X : r.Z) = t.value;
   }
   if (doc.find("noise") == doc.end() || doc["noise"].is_null()) {
-    return Fail<PlanRequest>(name + ": noise: missing (the planner needs the noise model, as "
+    return Fail(name + ": noise: missing (the planner needs the noise model, as "
                                     "calibrate's {\"A\": {...}, \"B\": {...}})");
   }
   const StatusOr<Problem> problem = PairsAndNoise(doc, name);
-  if (!problem.ok()) return Fail<PlanRequest>(problem.check.message);
+  if (!problem.ok()) return Fail(problem.check.message);
   r.pairs = problem.value.pairs;
   r.noise = *problem.value.noise;
   if (!(r.noise.A.rotation_rad > 0.0 || r.noise.A.translation > 0.0 ||
         r.noise.B.rotation_rad > 0.0 || r.noise.B.translation > 0.0)) {
-    return Fail<PlanRequest>(name + ": noise: at least one level must be above zero");
+    return Fail(name + ": noise: at least one level must be above zero");
   }
   const auto candidates = doc.find("candidates");
   const auto robot = doc.find("robot");
   if (candidates != doc.end() && !candidates->is_null()) {
     if (!candidates->is_array()) {
-      return Fail<PlanRequest>(name + ": candidates: must be an array of 4x4 flange poses");
+      return Fail(name + ": candidates: must be an array of 4x4 flange poses");
     }
     for (size_t i = 0; i < candidates->size(); ++i) {
       const std::string where = "candidates[" + std::to_string(i) + "]";
       const StatusOr<Eigen::Matrix4d> m = internal::ParseMatrix4Json((*candidates)[i], where);
-      if (!m.ok()) return Fail<PlanRequest>(name + ": " + m.check.message);
+      if (!m.ok()) return Fail(name + ": " + m.check.message);
       Rigid3 pose = Rigid3::FromMatrix(m.value);
       const Check rigid = CheckRigid(pose, where);
-      if (!rigid.ok()) return Fail<PlanRequest>(name + ": " + rigid.message);
+      if (!rigid.ok()) return Fail(name + ": " + rigid.message);
       pose.rotation = ProjectToSO3(pose.rotation);
       r.candidates.push_back(pose);
     }
   }
   if (robot != doc.end() && !robot->is_null()) {
     const StatusOr<Robot> parsed = ParseRobot(*robot, name);
-    if (!parsed.ok()) return Fail<PlanRequest>(parsed.check.message);
+    if (!parsed.ok()) return Fail(parsed.check.message);
     r.robot = parsed.value;
   }
   if (r.candidates.empty() && !r.robot) {
-    return Fail<PlanRequest>(name + ": candidates: missing or empty (give flange poses, or "
+    return Fail(name + ": candidates: missing or empty (give flange poses, or "
                                     "\"robot\" to sample them)");
   }
   if (doc.find("samples") != doc.end()) {
     const StatusOr<long long> v = IntegerAt(doc, "samples", name, 1, 10000000);
-    if (!v.ok()) return Fail<PlanRequest>(v.check.message);
+    if (!v.ok()) return Fail(v.check.message);
     r.samples = static_cast<int>(v.value);
   }
   if (doc.find("seed") != doc.end()) {
     const StatusOr<long long> v = IntegerAt(doc, "seed", name, 0, (1ll << 62));
-    if (!v.ok()) return Fail<PlanRequest>(v.check.message);
+    if (!v.ok()) return Fail(v.check.message);
     r.seed = static_cast<uint64_t>(v.value);
   }
   if (doc.find("count") != doc.end()) {
     const StatusOr<long long> v = IntegerAt(doc, "count", name, 1, 1000000);
-    if (!v.ok()) return Fail<PlanRequest>(v.check.message);
+    if (!v.ok()) return Fail(v.check.message);
     r.count = static_cast<int>(v.value);
   }
   const auto setup = doc.find("setup");
   if (setup != doc.end() && !setup->is_null()) {
     ViewConstraint view;
     if (!setup->is_string() || !StringToSetup(setup->get<std::string>())) {
-      return Fail<PlanRequest>(name + ": setup: must be \"eye-in-hand\" or \"eye-to-hand\"");
+      return Fail(name + ": setup: must be \"eye-in-hand\" or \"eye-to-hand\"");
     }
     view.setup = *StringToSetup(setup->get<std::string>());
     for (const char* key : {"camera", "target"}) {
       if (doc.find(key) == doc.end()) {
-        return Fail<PlanRequest>(name + ": " + key + ": missing (a \"setup\" needs a camera and "
+        return Fail(name + ": " + key + ": missing (a \"setup\" needs a camera and "
                                                       "a target, as in a calibrate-images manifest)");
       }
     }
     const StatusOr<CameraModel> camera = internal::ParseCameraJson(doc["camera"], name);
-    if (!camera.ok()) return Fail<PlanRequest>(camera.check.message);
+    if (!camera.ok()) return Fail(camera.check.message);
     if (camera.value.width <= 0) {
-      return Fail<PlanRequest>(name + ": camera.image_size: missing (the view check needs it)");
+      return Fail(name + ": camera.image_size: missing (the view check needs it)");
     }
     const StatusOr<Target> target = internal::ParseTargetJson(doc["target"], name);
-    if (!target.ok()) return Fail<PlanRequest>(target.check.message);
+    if (!target.ok()) return Fail(target.check.message);
     view.camera = camera.value;
     view.target = target.value;
     const auto limits = doc.find("view");
@@ -243,20 +237,20 @@ StatusOr<PlanRequest> ParsePlanJson(const std::string& text, const std::string& 
       for (const auto& [key, field] : fields) {
         if (limits->find(key) == limits->end()) continue;
         const StatusOr<double> v = NumberAt(*limits, key, name + ": view");
-        if (!v.ok()) return Fail<PlanRequest>(v.check.message);
+        if (!v.ok()) return Fail(v.check.message);
         *field = v.value;
       }
     }
     std::string error;
-    if (!view.IsValid(&error)) return Fail<PlanRequest>(name + ": " + error);
+    if (!view.IsValid(&error)) return Fail(name + ": " + error);
     r.view = view;
   }
   return out;
 }
 
 StatusOr<PlanOutcome> RunPlan(const PlanRequest& request, const PlanOptions& options) {
-  StatusOr<PlanOutcome> out;
-  PlanOutcome& o = out.value;
+  PlanOutcome out;
+  PlanOutcome& o = out;
   o.candidates = request.candidates;
   if (o.candidates.empty() && request.robot) {
     const JointSamples samples = SampleJointSpace(*request.robot, request.samples, request.seed);
@@ -269,8 +263,7 @@ StatusOr<PlanOutcome> RunPlan(const PlanRequest& request, const PlanOptions& opt
     const StatusOr<std::vector<int>> visible =
         VisibleCandidates(o.candidates, request.X, request.Z, *request.view);
     if (!visible.ok()) {
-      out.check = visible.check;
-      return out;
+      return visible.check;
     }
     usable = visible.value;
   }
@@ -282,18 +275,16 @@ StatusOr<PlanOutcome> RunPlan(const PlanRequest& request, const PlanOptions& opt
   input.pairs = request.pairs;
   for (int i : usable) input.candidates.push_back(o.candidates[i]);
   if (static_cast<int>(input.candidates.size()) < options.count) {
-    out.check = Check::Fail(
+    return Check::Fail(
         Status::kInvalidInput,
         "candidates: only " + std::to_string(input.candidates.size()) + " of " +
             std::to_string(o.candidates.size()) + " candidates" +
             (request.view ? " have a usable view of the target" : "") + ", fewer than the " +
             std::to_string(options.count) + " stations asked for");
-    return out;
   }
   StatusOr<Plan> plan = PlanStations(input, options);
   if (!plan.ok()) {
-    out.check = plan.check;
-    return out;
+    return plan.check;
   }
   for (PlannedStation& s : plan.value.stations) s.index = usable[s.index];
   o.plan = plan.value;
@@ -336,16 +327,16 @@ StatusOr<CalibrationFile> ParseCalibrationJson(const std::string& text, const st
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    return Fail<CalibrationFile>(name + ": malformed JSON: " + internal::JsonErrorMessage(e));
+    return Fail(name + ": malformed JSON: " + internal::JsonErrorMessage(e));
   }
   if (!doc.is_object()) {
-    return Fail<CalibrationFile>(name + ": the top level must be a JSON object (calibrate's output)");
+    return Fail(name + ": the top level must be a JSON object (calibrate's output)");
   }
-  StatusOr<CalibrationFile> out;
-  CalibrationFile& c = out.value;
+  CalibrationFile out;
+  CalibrationFile& c = out;
   for (const char* key : {"X", "Z"}) {
     const StatusOr<Rigid3> t = RigidAt(doc, key, name);
-    if (!t.ok()) return Fail<CalibrationFile>(t.check.message);
+    if (!t.ok()) return Fail(t.check.message);
     (key[0] == 'X' ? c.X : c.Z) = t.value;
   }
   // The noise: top-level "noise" (an input file), else the diagnostics'.
@@ -360,22 +351,22 @@ StatusOr<CalibrationFile> ParseCalibrationJson(const std::string& text, const st
   if (!noise.is_null()) {
     json sub = {{"pairs", json::array()}, {"noise", noise}};
     const StatusOr<Problem> p = ParseProblemJson(sub.dump());
-    if (!p.ok()) return Fail<CalibrationFile>(name + ": " + p.check.message);
+    if (!p.ok()) return Fail(name + ": " + p.check.message);
     c.noise = p.value.noise;
   }
   if (doc.contains("uncertainty") && doc["uncertainty"].is_object() &&
       doc["uncertainty"].contains("covariance")) {
     const json& cov = doc["uncertainty"]["covariance"];
     const std::string where = name + ": uncertainty.covariance";
-    if (!cov.is_array() || cov.size() != 12) return Fail<CalibrationFile>(where + ": must be 12 x 12");
+    if (!cov.is_array() || cov.size() != 12) return Fail(where + ": must be 12 x 12");
     Eigen::Matrix<double, 12, 12> C;
     for (int i = 0; i < 12; ++i) {
       if (!cov[i].is_array() || cov[i].size() != 12) {
-        return Fail<CalibrationFile>(where + "[" + std::to_string(i) + "]: must have 12 numbers");
+        return Fail(where + "[" + std::to_string(i) + "]: must have 12 numbers");
       }
       for (int j = 0; j < 12; ++j) {
         if (!cov[i][j].is_number() || !std::isfinite(cov[i][j].get<double>())) {
-          return Fail<CalibrationFile>(where + "[" + std::to_string(i) + "][" + std::to_string(j) +
+          return Fail(where + "[" + std::to_string(i) + "][" + std::to_string(j) +
                                        "]: must be a finite number");
         }
         C(i, j) = cov[i][j].get<double>();
@@ -389,14 +380,14 @@ StatusOr<CalibrationFile> ParseCalibrationJson(const std::string& text, const st
 
 StatusOr<IncrementalCalibration> CalibrationStateFromFile(const CalibrationFile& file,
                                                           const std::string& name) {
-  if (!file.noise) return Fail<IncrementalCalibration>(name + ": noise: missing (no noise model)");
+  if (!file.noise) return Fail(name + ": noise: missing (no noise model)");
   if (!file.covariance) {
-    return Fail<IncrementalCalibration>(name + ": uncertainty.covariance: missing (calibrate with "
+    return Fail(name + ": uncertainty.covariance: missing (calibrate with "
                                                "--method ml writes it)");
   }
   const InformationInverse<12> information = InvertInformation<12>(*file.covariance);
   if (information.singular) {
-    return Fail<IncrementalCalibration>(name + ": uncertainty.covariance: singular");
+    return Fail(name + ": uncertainty.covariance: singular");
   }
   StatusOr<IncrementalCalibration> out =
       IncrementalCalibration::FromCalibration(file.X, file.Z, *file.noise, information.covariance);
@@ -467,9 +458,9 @@ StatusOr<CheckOutcome> RunCheck(const std::string& calibration_text, const std::
                                 const std::string& data_text, const std::string& data_name,
                                 DriftOptions options) {
   const StatusOr<CalibrationFile> calibration = ParseCalibrationJson(calibration_text, calibration_name);
-  if (!calibration.ok()) return {calibration.check, {}};
+  if (!calibration.ok()) return calibration.check;
   const StatusOr<Problem> data = ParseProblemJson(data_text);
-  if (!data.ok()) return {Check::Fail(data.check.status, data_name + ": " + data.check.message), {}};
+  if (!data.ok()) return Check::Fail(data.check.status, data_name + ": " + data.check.message);
   CheckOutcome out;
   CalibrationEstimate estimate;
   estimate.X = calibration.value.X;
@@ -480,9 +471,8 @@ StatusOr<CheckOutcome> RunCheck(const std::string& calibration_text, const std::
   } else if (calibration.value.noise) {
     estimate.noise = *calibration.value.noise;
   } else {
-    return {Check::Fail(Status::kInvalidInput, data_name + ": noise: missing, and " + calibration_name +
-                                                   " has none (the check needs the noise model)"),
-            {}};
+    return Check::Fail(Status::kInvalidInput, data_name + ": noise: missing, and " + calibration_name +
+                                                   " has none (the check needs the noise model)");
   }
   if (!estimate.covariance) {
     out.warnings.push_back(calibration_name +
@@ -490,22 +480,22 @@ StatusOr<CheckOutcome> RunCheck(const std::string& calibration_text, const std::
   }
   options.length_unit = calibration.value.units.empty() ? UnitsOfJson(data_text) : calibration.value.units;
   const StatusOr<DriftReport> report = CheckDrift(estimate, data.value.pairs, options);
-  if (!report.ok()) return {Check::Fail(report.check.status, data_name + ": " + report.check.message), {}};
+  if (!report.ok()) return Check::Fail(report.check.status, data_name + ": " + report.check.message);
   out.report = report.value;
-  return {Check::Ok(), out};
+  return out;
 }
 
 StatusOr<UpdateOutcome> RunUpdate(const std::string& calibration_text, const std::string& calibration_name,
                                   const std::string& data_text, const std::string& data_name) {
   const StatusOr<CalibrationFile> calibration = ParseCalibrationJson(calibration_text, calibration_name);
-  if (!calibration.ok()) return {calibration.check, {}};
+  if (!calibration.ok()) return calibration.check;
   const StatusOr<Problem> data = ParseProblemJson(data_text);
-  if (!data.ok()) return {Check::Fail(data.check.status, data_name + ": " + data.check.message), {}};
+  if (!data.ok()) return Check::Fail(data.check.status, data_name + ": " + data.check.message);
   StatusOr<IncrementalCalibration> state = CalibrationStateFromFile(calibration.value, calibration_name);
-  if (!state.ok()) return {state.check, {}};
+  if (!state.ok()) return state.check;
   const Check added = state.value.Add(data.value.pairs);
-  if (!added.ok()) return {Check::Fail(added.status, data_name + ": " + added.message), {}};
-  return {Check::Ok(), {state.value, static_cast<int>(data.value.pairs.size())}};
+  if (!added.ok()) return Check::Fail(added.status, data_name + ": " + added.message);
+  return UpdateOutcome{state.value, static_cast<int>(data.value.pairs.size())};
 }
 
 }  // namespace axzb

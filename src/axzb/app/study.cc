@@ -211,14 +211,13 @@ bool StudyOptions::IsValid(std::string* error) const {
 }
 
 StatusOr<StudyResult> RunStudy(const StudyOptions& options) {
-  StatusOr<StudyResult> out;
+  StudyResult out;
   std::string error;
   if (!options.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
+    return Check::Fail(Status::kInvalidOptions, error);
   }
   const auto start = std::chrono::steady_clock::now();
-  StudyResult& result = out.value;
+  StudyResult& result = out;
   result.options = options;
   result.options.progress = nullptr;  // may refer to the caller's state
   const int C = static_cast<int>(options.cases.size());

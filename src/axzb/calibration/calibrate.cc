@@ -52,7 +52,7 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
                                : CheckPairs(problem.pairs, info.min_pairs);
   if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
   if (!check.ok()) {
-    report.result = Failure(check);
+    report.result = check;
     return report;
   }
 
@@ -65,7 +65,7 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
   }
   check = CheckObservable(prepared.pairs, internal::ObservabilityTolerance(options.method, options.solver));
   if (!check.ok()) {
-    report.result = Failure(check);
+    report.result = check;
     return report;
   }
 

@@ -136,7 +136,7 @@ std::string ConventionAdvice(char side, bool already) {
 StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X,
                                          const Rigid3& Z, const DiagnosticsOptions& options) {
   std::string error;
-  if (!options.IsValid(&error)) return {Check::Fail(Status::kInvalidOptions, error), {}};
+  if (!options.IsValid(&error)) return Check::Fail(Status::kInvalidOptions, error);
   const std::vector<PosePair>& pairs = problem.pairs;
   Check check = CheckPairs(pairs, 3);
   if (check.ok() && problem.noise) check = CheckNoise(*problem.noise);
@@ -153,8 +153,8 @@ StatusOr<Diagnostics> ComputeDiagnostics(const Problem& problem, const Rigid3& X
                         "diagnostics: need at least 3 used pairs, got " +
                             std::to_string(std::count(options.use.begin(), options.use.end(), true)));
   }
-  if (!check.ok()) return {check, {}};
-  return {Check::Ok(), internal::DiagnosticsCore(problem, X, Z, options)};
+  if (!check.ok()) return check;
+  return internal::DiagnosticsCore(problem, X, Z, options);
 }
 
 Diagnostics internal::DiagnosticsCore(const Problem& problem, const Rigid3& X, const Rigid3& Z,

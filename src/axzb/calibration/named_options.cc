@@ -3,14 +3,13 @@
 namespace axzb {
 
 StatusOr<CalibrateOptions> ToCalibrateOptions(const NamedCalibrateOptions& named) {
-  StatusOr<CalibrateOptions> out;
+  CalibrateOptions out;
   const std::optional<Method> method = StringToMethod(named.method);
   if (!method) {
-    out.check = Check::Fail(Status::kInvalidOptions,
+    return Check::Fail(Status::kInvalidOptions,
                             "unknown method '" + named.method + "' (known: " + MethodNames() + ")");
-    return out;
   }
-  CalibrateOptions& o = out.value;
+  CalibrateOptions& o = out;
   o.method = *method;
   o.robust = named.robust;
   o.invert_A = named.invert_A;

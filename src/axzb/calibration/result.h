@@ -64,8 +64,8 @@ struct CalibrationResult : Solution<SolverSummary> {
   std::optional<std::vector<bool>> inliers;
 
   CalibrationResult() = default;
-  CalibrationResult(const Failed& failed)  // NOLINT: a failure converts
-      : Solution<SolverSummary>(failed) {}
+  CalibrationResult(const Check& failure)  // NOLINT: a failure converts
+      : Solution<SolverSummary>(failure) {}
   template <typename Summary>
   CalibrationResult(Solution<Summary> solution) {  // NOLINT: a solution converts
     status = solution.status;

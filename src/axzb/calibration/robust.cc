@@ -102,7 +102,7 @@ Solution<KroneckerSummary> KroneckerOn(const Problem& problem, const std::vector
   sub.noise = problem.noise;
   if (sub.pairs.size() < 3) return Failure(Status::kTooFewPairs, "fewer than 3 pairs");
   const Check check = CheckObservable(sub.pairs, options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::KroneckerCore(sub, options);
 }
 
@@ -124,7 +124,7 @@ CalibrationResult SolveRobust(Method method, const Problem& problem,
   if (check.ok()) {
     check = CheckProblem(problem, 0, internal::ObservabilityTolerance(method, solver));
   }
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::RobustCore(method, problem, solver, options);
 }
 
@@ -190,7 +190,7 @@ CalibrationResult internal::RobustCore(Method method, const Problem& problem,
     Check check = CheckPairs(sub.pairs, GetMethodInfo(fitted).min_pairs);
     if (check.ok()) check = CheckObservable(sub.pairs, internal::ObservabilityTolerance(fitted, solver));
     if (!check.ok()) {
-      fit = Failure(check);
+      fit = check;
     } else if (with_ml) {
       const Solution<KroneckerSummary> start = KroneckerCore(sub, ml.start);
       fit = start.ok() ? CalibrationResult(RefineMlCore(sub, start.X, start.Z, ml))

@@ -49,7 +49,7 @@ CalibrationResult Solve(Method method, const Problem& problem, const SolverOptio
   if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
   const Check check = CheckProblem(problem, GetMethodInfo(method).min_pairs,
                                    internal::ObservabilityTolerance(method, options));
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::SolveCore(method, problem, options);
 }
 

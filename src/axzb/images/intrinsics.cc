@@ -11,13 +11,6 @@
 namespace axzb {
 namespace {
 
-IntrinsicsResult Failure(Status status, const std::string& message) {
-  IntrinsicsResult r;
-  r.status = status;
-  r.message = message;
-  return r;
-}
-
 bool KnownDistortionCount(int n) {
   return n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14;
 }
@@ -123,6 +116,7 @@ IntrinsicsResult CalibrateIntrinsics(const Target& target,
   }
 
   IntrinsicsResult r;
+  r.MarkOk();
   r.higher_order_fixed = higher_order_fixed;
   r.num_points = num_points;
   r.rms_px = rms;

@@ -75,10 +75,8 @@ struct IntrinsicsOptions {
   bool IsValid(std::string* error) const;
 };
 
-struct IntrinsicsResult {
-  Status status = Status::kOk;
-  std::string message;
-  bool ok() const { return status == Status::kOk; }
+struct IntrinsicsResult : Outcome {
+  using Outcome::Outcome;
 
   CameraModel camera;
   double rms_px = 0.0;

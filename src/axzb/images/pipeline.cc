@@ -99,7 +99,7 @@ StatusOr<Fit> FitStations(const ImageDataset& dataset, const std::vector<TargetO
     const IntrinsicsResult intrinsics = CalibrateIntrinsics(
         dataset.target, CalibrationViews(found, use, options), width, height, options.intrinsics);
     if (!intrinsics.ok()) {
-      return {Check::Fail(intrinsics.status, "camera calibration: " + intrinsics.message), {}};
+      return Check::Fail(intrinsics.status, "camera calibration: " + intrinsics.message);
     }
     camera = intrinsics.camera;
     higher_order_fixed = intrinsics.higher_order_fixed;
@@ -126,10 +126,9 @@ StatusOr<Fit> FitStations(const ImageDataset& dataset, const std::vector<TargetO
     stations[i].base_from_flange = dataset.stations[i].base_from_flange;
   }
   if (static_cast<int>(posed.size()) < kMinStations) {
-    return {Check::Fail(Status::kTooFewPairs,
+    return Check::Fail(Status::kTooFewPairs,
                         "the camera's pose was found in only " + std::to_string(posed.size()) +
-                            " images (need " + std::to_string(kMinStations) + ")"),
-            {}};
+                            " images (need " + std::to_string(kMinStations) + ")");
   }
 
   // The pose-level start: ml without a noise model (estimated), robust when
@@ -138,7 +137,7 @@ StatusOr<Fit> FitStations(const ImageDataset& dataset, const std::vector<TargetO
   start_options.robust = static_cast<int>(posed.size()) >= kRobustMinPairs + 2;
   const CalibrationReport start = Calibrate(problem, start_options);
   if (!start.result.ok()) {
-    return {Check::Fail(start.result.status, "pose-level start: " + start.result.message), {}};
+    return Check::Fail(start.result.status, "pose-level start: " + start.result.message);
   }
   fit.start_X = start.result.X;
   fit.start_Z = start.result.Z;
@@ -157,9 +156,9 @@ StatusOr<Fit> FitStations(const ImageDataset& dataset, const std::vector<TargetO
   fit.refined = RefineOnImages(dataset.setup, dataset.target, camera, stations, fit.start_X,
                                fit.start_Z, refine);
   if (!fit.refined.ok()) {
-    return {Check::Fail(fit.refined.status, "refinement: " + fit.refined.message), {}};
+    return Check::Fail(fit.refined.status, "refinement: " + fit.refined.message);
   }
-  return {Check::Ok(), fit};
+  return fit;
 }
 
 
@@ -414,8 +413,8 @@ ImageCalibrationResult Steps2To6(const ImageDataset& dataset, const std::vector<
     fold_options.holdout_folds = 0;
     const FitFunction fold_fit = [&](const std::vector<int>& training) -> StatusOr<FittedCalibration> {
       const StatusOr<Fit> f = FitStations(dataset, found, training, width, height, fold_options);
-      if (!f.ok()) return {f.check, {}};
-      return {Check::Ok(), {f.value.refined.X, f.value.refined.Z, f.value.refined.camera}};
+      if (!f.ok()) return f.check;
+      return FittedCalibration{f.value.refined.X, f.value.refined.Z, f.value.refined.camera};
     };
     CrossValidationOptions cv;
     cv.folds = options.holdout_folds;

@@ -107,10 +107,8 @@ struct ImageStationReport {
   double holdout_rms_px = 0.0;
 };
 
-struct ImageCalibrationResult {
-  Status status = Status::kInvalidInput;
-  std::string message;  // one line, naming the file or station, when not kOk
-  bool ok() const { return status == Status::kOk; }
+struct ImageCalibrationResult : Outcome {  // the message names the file or station
+  using Outcome::Outcome;
 
   CameraSetup setup = CameraSetup::kEyeInHand;
   Rigid3 X;  // eye-in-hand: camera_from_flange; eye-to-hand: target_from_flange

@@ -264,8 +264,8 @@ TEST(ImagePipeline, SharedCharucoSetPredictsBetterThanOpenCvsPipeline) {
     const reference::OpenCvImageFit f = reference::OpenCvImagePipeline(
         dataset.value.setup, dataset.value.target, r.camera, r.camera.width, r.camera.height,
         stations, training);
-    if (!f.ok) return {Check::Fail(Status::kNoConvergence, f.message), {}};
-    return {Check::Ok(), {f.X, f.Z, f.camera}};
+    if (!f.ok) return Check::Fail(Status::kNoConvergence, f.message);
+    return FittedCalibration{f.X, f.Z, f.camera};
   };
   CrossValidationOptions cv;
   cv.folds = 2;

@@ -14,13 +14,6 @@
 namespace axzb {
 namespace {
 
-PnPResult Failure(Status status, const std::string& message) {
-  PnPResult r;
-  r.status = status;
-  r.message = message;
-  return r;
-}
-
 // Second over first singular value of the centred target points: 0 when
 // they lie on one line.
 double Spread(const std::vector<cv::Point3d>& object) {
@@ -68,8 +61,6 @@ PnPResult EstimateCameraFromTarget(const Target& target, const TargetObservation
                    "observation: cv::solvePnPGeneric failed: " + internal::OpenCvMessage(e));
   }
 
-  PnPResult best = Failure(Status::kDegenerate,
-                           "observation: no pose puts every observed point in front of the camera");
   std::vector<double> rms_of;
   std::vector<Rigid3> pose_of;
   for (size_t s = 0; s < rvecs.size(); ++s) {
@@ -94,12 +85,16 @@ PnPResult EstimateCameraFromTarget(const Target& target, const TargetObservation
     rms_of.push_back(rms);
     pose_of.push_back(pose);
   }
-  if (pose_of.empty()) return best;
+  if (pose_of.empty()) {
+    return Failure(Status::kDegenerate,
+                   "observation: no pose puts every observed point in front of the camera");
+  }
   size_t chosen = 0;
   for (size_t s = 1; s < pose_of.size(); ++s) {
     if (rms_of[s] < rms_of[chosen]) chosen = s;
   }
-  best = PnPResult();
+  PnPResult best;
+  best.MarkOk();
   best.camera_from_target = pose_of[chosen];
   best.rms_px = rms_of[chosen];
   for (size_t s = 0; s < pose_of.size(); ++s) {

@@ -41,10 +41,8 @@ namespace axzb {
 // Fewest points EstimateCameraFromTarget accepts.
 constexpr int kPnPMinPoints = 4;
 
-struct PnPResult {
-  Status status = Status::kOk;
-  std::string message;
-  bool ok() const { return status == Status::kOk; }
+struct PnPResult : Outcome {
+  using Outcome::Outcome;
 
   Rigid3 camera_from_target;
   // sqrt(mean over the observed points of |u - u_hat|^2), pixels, u_hat the

@@ -482,30 +482,23 @@ StatusOr<std::vector<Eigen::Vector2d>> PredictPixels(CameraSetup setup, const Ta
                                                      const Rigid3& Z,
                                                      const Rigid3& base_from_flange,
                                                      const std::vector<int>& ids) {
-  StatusOr<std::vector<Eigen::Vector2d>> out;
   std::string error;
   if (!target.IsValid(&error) || !camera.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidInput, error);
-    return out;
+    return Check::Fail(Status::kInvalidInput, error);
   }
   Check check = CheckRigid(X, "X");
   if (check.ok()) check = CheckRigid(Z, "Z");
   if (check.ok()) check = CheckRigid(base_from_flange, "base_from_flange");
-  if (!check.ok()) {
-    out.check = check;
-    return out;
-  }
+  if (!check.ok()) return check;
   const int n = target.NumPoints();
   for (int id : ids) {
     if (id < 0 || id >= n) {
-      out.check = Check::Fail(Status::kInvalidInput, "predict: id " + std::to_string(id) +
-                                                         " is outside the target (" +
-                                                         std::to_string(n) + " points)");
-      return out;
+      return Check::Fail(Status::kInvalidInput, "predict: id " + std::to_string(id) +
+                                                    " is outside the target (" +
+                                                    std::to_string(n) + " points)");
     }
   }
-  out.value = Predict(setup, target.Points(), camera, X, Z, base_from_flange, ids);
-  return out;
+  return Predict(setup, target.Points(), camera, X, Z, base_from_flange, ids);
 }
 
 CrossValidationResult CrossValidate(CameraSetup setup, const Target& target,

@@ -144,9 +144,8 @@ struct StationRefinement {
   double rms_px = 0.0;
 };
 
-struct RefineResult {
-  Status status = Status::kInvalidInput;
-  std::string message;  // one line when not kOk
+struct RefineResult : Outcome {
+  using Outcome::Outcome;
 
   Rigid3 X, Z;
   CameraModel camera;   // refined, or as given
@@ -169,7 +168,6 @@ struct RefineResult {
   Eigen::MatrixXd camera_covariance;
   std::vector<std::string> warnings;
 
-  bool ok() const { return status == Status::kOk; }
 };
 
 // Refines X0, Z0 (e.g. from a pose-level solve) and, per options, the
@@ -220,16 +218,15 @@ struct CrossValidationFold {
   double rms_px = 0.0;        // over the fold's held-out points; NaN if the fit failed
 };
 
-struct CrossValidationResult {
-  Status status = Status::kInvalidInput;
-  std::string message;  // a failed fold is named here; the others are still reported
+// A failed fold is named in the message; the others are still reported.
+struct CrossValidationResult : Outcome {
+  using Outcome::Outcome;
   double rms_px = 0.0;  // over every held-out point of the folds that fit
   int num_points = 0;
   std::vector<CrossValidationFold> folds;
   // Per input station: its held-out RMS; NaN without points or when its
   // fold's fit failed.
   std::vector<double> station_rms_px;
-  bool ok() const { return status == Status::kOk; }
 };
 
 CrossValidationResult CrossValidate(CameraSetup setup, const Target& target,

@@ -486,7 +486,7 @@ TEST(CrossValidate, HeldOutErrorIsTheNoiseOnNoiseOnlyData) {
   const double sigma = 0.3;
   const SyntheticImages s = Scene(CameraSetup::kEyeInHand, 20, 61, sigma);
   int calls = 0;
-  const FitFunction fit = [&](const std::vector<int>& training) {
+  const FitFunction fit = [&](const std::vector<int>& training) -> StatusOr<FittedCalibration> {
     ++calls;
     std::vector<StationObservation> subset;
     for (int i : training) subset.push_back(s.stations[i]);
@@ -494,13 +494,8 @@ TEST(CrossValidate, HeldOutErrorIsTheNoiseOnNoiseOnlyData) {
     const RefineResult r = RefineOnImages(s.setup, s.target, s.camera, subset,
                                           PerturbPose(s.X, 0.01, 3.0, rng),
                                           PerturbPose(s.Z, 0.01, 3.0, rng));
-    StatusOr<FittedCalibration> out;
-    if (!r.ok()) {
-      out.check = Check::Fail(r.status, r.message);
-      return out;
-    }
-    out.value = {r.X, r.Z, r.camera};
-    return out;
+    if (!r.ok()) return Check::Fail(r.status, r.message);
+    return FittedCalibration{r.X, r.Z, r.camera};
   };
   CrossValidationOptions options;
   options.folds = 5;
@@ -538,14 +533,9 @@ TEST(CrossValidate, HeldOutErrorIsTheNoiseOnNoiseOnlyData) {
 TEST(CrossValidate, ReportsAFailedFold) {
   const SyntheticImages s = Scene(CameraSetup::kEyeToHand, 6, 63);
   int calls = 0;
-  const FitFunction fit = [&](const std::vector<int>&) {
-    StatusOr<FittedCalibration> out;
-    if (calls++ == 1) {
-      out.check = Check::Fail(Status::kNoConvergence, "no luck");
-    } else {
-      out.value = {s.X, s.Z, s.camera};
-    }
-    return out;
+  const FitFunction fit = [&](const std::vector<int>&) -> StatusOr<FittedCalibration> {
+    if (calls++ == 1) return Check::Fail(Status::kNoConvergence, "no luck");
+    return FittedCalibration{s.X, s.Z, s.camera};
   };
   CrossValidationOptions options;
   options.folds = 3;
@@ -646,10 +636,8 @@ TEST(RefineOnImages, BadInputGivesClearErrors) {
             "fewer than 3 usable");
 
   // Cross-validation.
-  const FitFunction fit = [&](const std::vector<int>&) {
-    StatusOr<FittedCalibration> out;
-    out.value = {good.X, good.Z, good.camera};
-    return out;
+  const FitFunction fit = [&](const std::vector<int>&) -> StatusOr<FittedCalibration> {
+    return FittedCalibration{good.X, good.Z, good.camera};
   };
   CrossValidationOptions cv_options;
   cv_options.folds = 6;

@@ -241,27 +241,23 @@ CameraRays ComputeCameraRays(const CameraModel& camera) {
 StatusOr<RenderedTarget> RenderTarget(const CameraRays& rays, const Target& target,
                                       const Rigid3& camera_from_target,
                                       const RenderOptions& options) {
-  StatusOr<RenderedTarget> out;
+  RenderedTarget out;
   std::string error;
   if (!target.IsValid(&error) || !rays.camera.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidInput, error);
-    return out;
+    return Check::Fail(Status::kInvalidInput, error);
   }
   if (!options.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
+    return Check::Fail(Status::kInvalidOptions, error);
   }
   const CameraModel& camera = rays.camera;
   const int width = camera.width, height = camera.height;
   if (rays.normalized.rows != height + 2 || rays.normalized.cols != width + 2 ||
       rays.normalized.type() != CV_64FC2) {
-    out.check = Check::Fail(Status::kInvalidInput,
+    return Check::Fail(Status::kInvalidInput,
                             "camera rays do not match their camera (use ComputeCameraRays)");
-    return out;
   }
   if (!camera_from_target.rotation.allFinite() || !camera_from_target.translation.allFinite()) {
-    out.check = Check::Fail(Status::kInvalidInput, "camera_from_target is not finite");
-    return out;
+    return Check::Fail(Status::kInvalidInput, "camera_from_target is not finite");
   }
 
   // A sample's ray (x, y, 1) meets the plane at (X, Y) with (X, Y, 1) ~ inv(H) (x, y, 1),
@@ -320,7 +316,7 @@ StatusOr<RenderedTarget> RenderTarget(const CameraRays& rays, const Target& targ
     cv::imencode(".jpg", gray, buffer, {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality});
     gray = cv::imdecode(buffer, cv::IMREAD_GRAYSCALE);
   }
-  out.value.image = gray;
+  out.image = gray;
 
   const std::vector<Eigen::Vector3d> points = target.Points();
   const std::vector<Eigen::Vector2d> pixels = ProjectPoints(camera, camera_from_target, points);
@@ -328,8 +324,8 @@ StatusOr<RenderedTarget> RenderTarget(const CameraRays& rays, const Target& targ
     const double z = (camera_from_target * points[k]).z();
     const Eigen::Vector2d& p = pixels[k];
     if (z > 0.0 && p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= width - 1.0 && p.y() <= height - 1.0) {
-      out.value.truth.ids.push_back(static_cast<int>(k));
-      out.value.truth.pixels.push_back(p);
+      out.truth.ids.push_back(static_cast<int>(k));
+      out.truth.pixels.push_back(p);
     }
   }
   return out;

@@ -84,10 +84,10 @@ StatusOr<std::vector<cv::Mat>> RenderSyntheticImages(const SyntheticImages& data
     RenderOptions o = options;
     o.seed = DeriveSeed(options.seed, i);
     const StatusOr<RenderedTarget> r = RenderTarget(rays, data.target, data.camera_from_target[i], o);
-    if (!r.ok()) return {r.check, {}};
+    if (!r.ok()) return r.check;
     images.push_back(r.value.image);
   }
-  return {Check::Ok(), images};
+  return images;
 }
 
 ImageDataset SyntheticDataset(const SyntheticImages& data, bool with_camera) {

@@ -45,14 +45,13 @@ Eigen::Matrix<double, 12, 12> InformationMatrix(const std::vector<PosePair>& pai
 }
 
 StatusOr<Uncertainty> UncertaintyFromInformation(const Eigen::Matrix<double, 12, 12>& F) {
-  StatusOr<Uncertainty> out;
+  Uncertainty out;
   const InformationInverse<12> inverse = InvertInformation(F);
   if (inverse.singular) {
-    out.check = Check::Fail(Status::kDegenerate,
+    return Check::Fail(Status::kDegenerate,
                             "the data do not determine X and Z (singular information matrix)");
-    return out;
   }
-  out.value.covariance = inverse.covariance;
+  out.covariance = inverse.covariance;
   return out;
 }
 
@@ -63,7 +62,7 @@ StatusOr<Uncertainty> FirstOrderCovariance(const std::vector<PosePair>& pairs,
   if (check.ok()) check = CheckNoise(noise);
   if (check.ok()) check = CheckRigid(X, "X");
   if (check.ok()) check = CheckRigid(Z, "Z");
-  if (!check.ok()) return {check, {}};
+  if (!check.ok()) return check;
   return UncertaintyFromInformation(InformationMatrix(pairs, X, Z, noise));
 }
 

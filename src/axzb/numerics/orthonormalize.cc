@@ -12,12 +12,11 @@ namespace axzb {
 StatusOr<Eigen::Matrix3d> OrthonormalizeBlock(const Eigen::Matrix3d& M, const std::string& what) {
   const double det = M.determinant();
   if (!(std::abs(det) >= FLT_EPSILON)) {
-    return {Check::Fail(Status::kDegenerate,
+    return Check::Fail(Status::kDegenerate,
                         "degenerate data: a rotation block of " + what +
-                            " has determinant ~ 0; X and Z are not determined"),
-            {}};
+                            " has determinant ~ 0; X and Z are not determined");
   }
-  return {Check::Ok(), ProjectToSO3(std::copysign(1.0, det) * M)};
+  return ProjectToSO3(std::copysign(1.0, det) * M);
 }
 
 }  // namespace axzb

@@ -26,7 +26,7 @@ StatusOr<Translations> TranslationNormalEquations::Solve(const Eigen::Matrix3d& 
       Status::kDegenerate,
       "degenerate motion: the rotations of A are all equal or all about one axis; the "
       "translations are not determined");
-  if (n_ == 0) return {degenerate, {}};
+  if (n_ == 0) return degenerate;
   Eigen::Matrix<double, 6, 6> N;
   N << rat_ra_, -ra_.transpose(), -ra_, n_ * Eigen::Matrix3d::Identity();
   Eigen::Matrix<double, 6, 1> rhs;
@@ -35,16 +35,15 @@ StatusOr<Translations> TranslationNormalEquations::Solve(const Eigen::Matrix3d& 
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(N);
   const Eigen::Matrix<double, 6, 1> d = ldlt.vectorD().cwiseAbs();
   if (ldlt.info() != Eigen::Success || !(d.minCoeff() > kSingularTranslations * d.maxCoeff())) {
-    return {degenerate, {}};
+    return degenerate;
   }
   const Eigen::Matrix<double, 6, 1> t = ldlt.solve(rhs);
   if (!t.allFinite()) {
-    return {Check::Fail(Status::kInvalidInput,
+    return Check::Fail(Status::kInvalidInput,
                         "the translations overflow double precision (are the translations "
-                        "of the input in a sane unit?)"),
-            {}};
+                        "of the input in a sane unit?)");
   }
-  return {Check::Ok(), Translations{t.head<3>(), t.tail<3>()}};
+  return Translations{t.head<3>(), t.tail<3>()};
 }
 
 Check TranslationNormalEquations::SolveInto(Rigid3* X, Rigid3* Z) const {

@@ -102,21 +102,15 @@ ViewCheck CheckView(const ViewConstraint& c, const Rigid3& camera_from_target) {
 StatusOr<std::vector<int>> VisibleCandidates(const std::vector<Rigid3>& base_from_flange,
                                              const Rigid3& X, const Rigid3& Z,
                                              const ViewConstraint& constraint) {
-  StatusOr<std::vector<int>> out;
   std::string error;
-  if (!constraint.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
-  }
+  if (!constraint.IsValid(&error)) return Check::Fail(Status::kInvalidOptions, error);
   Check check = CheckRigid(X, "X");
   if (check.ok()) check = CheckRigid(Z, "Z");
-  if (!check.ok()) {
-    out.check = check;
-    return out;
-  }
+  if (!check.ok()) return check;
+  std::vector<int> out;
   for (size_t i = 0; i < base_from_flange.size(); ++i) {
     const Rigid3 camera_from_target = CameraFromTarget(constraint.setup, X, Z, base_from_flange[i]);
-    if (CheckView(constraint, camera_from_target).visible) out.value.push_back(static_cast<int>(i));
+    if (CheckView(constraint, camera_from_target).visible) out.push_back(static_cast<int>(i));
   }
   return out;
 }

@@ -57,11 +57,10 @@ bool DriftOptions::IsValid(std::string* error) const {
 StatusOr<DriftReport> CheckDrift(const CalibrationEstimate& calibration,
                                  const std::vector<PosePair>& new_pairs,
                                  const DriftOptions& options) {
-  StatusOr<DriftReport> out;
+  DriftReport out;
   std::string error;
   if (!options.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
+    return Check::Fail(Status::kInvalidOptions, error);
   }
   Check check = CheckPairs(new_pairs, 1);
   if (check.ok()) check = CheckRigid(calibration.X, "X");
@@ -85,11 +84,10 @@ StatusOr<DriftReport> CheckDrift(const CalibrationEstimate& calibration,
     }
   }
   if (!check.ok()) {
-    out.check = check;
-    return out;
+    return check;
   }
 
-  DriftReport& report = out.value;
+  DriftReport& report = out;
   const size_t m = new_pairs.size();
   const double station_threshold_p = options.station_alpha / static_cast<double>(m);
   Matrix12d F = Matrix12d::Zero();

@@ -42,59 +42,46 @@ bool IncrementalOptions::IsValid(std::string* error) const {
 
 StatusOr<IncrementalCalibration> IncrementalCalibration::Start(const Problem& problem,
                                                                const IncrementalOptions& options) {
-  StatusOr<IncrementalCalibration> out;
   std::string error;
-  if (!options.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
-  }
+  if (!options.IsValid(&error)) return Check::Fail(Status::kInvalidOptions, error);
   if (!problem.noise) {
-    out.check = Check::Fail(Status::kInvalidInput, "noise: incremental calibration needs a noise model");
-    return out;
+    return Check::Fail(Status::kInvalidInput, "noise: incremental calibration needs a noise model");
   }
-  out.check = CheckModel(*problem.noise);
-  if (!out.check.ok()) return out;
+  if (const Check model = CheckModel(*problem.noise); !model.ok()) return model;
   const Solution<MlSummary> ml = SolveMl(problem, options.ml);
-  if (!ml.ok()) {
-    out.check = Check::Fail(ml.status, ml.message);
-    return out;
-  }
-  IncrementalCalibration& s = out.value;
+  if (!ml.ok()) return ml.check();
+  IncrementalCalibration s;
   s.X_ = ml.X;
   s.Z_ = ml.Z;
   s.noise_ = *problem.noise;
   s.pairs_ = problem.pairs;
   s.options_ = options;
   s.information_ = InformationMatrix(s.pairs_, s.X_, s.Z_, s.noise_);
-  return out;
+  return s;
 }
 
 StatusOr<IncrementalCalibration> IncrementalCalibration::FromCalibration(
     const Rigid3& X, const Rigid3& Z, const NoiseModel& noise,
     const Eigen::Matrix<double, 12, 12>& information, const IncrementalOptions& options) {
-  StatusOr<IncrementalCalibration> out;
   std::string error;
-  if (!options.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
+  if (!options.IsValid(&error)) return Check::Fail(Status::kInvalidOptions, error);
+  Check check = CheckRigid(X, "X");
+  if (check.ok()) check = CheckRigid(Z, "Z");
+  if (check.ok()) check = CheckModel(noise);
+  if (check.ok() && (!information.allFinite() ||
+                     (information - information.transpose()).norm() >
+                         1e-9 * std::max(1.0, information.norm()))) {
+    check = Check::Fail(Status::kInvalidInput, "information: must be finite and symmetric");
   }
-  out.check = CheckRigid(X, "X");
-  if (out.check.ok()) out.check = CheckRigid(Z, "Z");
-  if (out.check.ok()) out.check = CheckModel(noise);
-  if (out.check.ok() && (!information.allFinite() ||
-                         (information - information.transpose()).norm() >
-                             1e-9 * std::max(1.0, information.norm()))) {
-    out.check = Check::Fail(Status::kInvalidInput, "information: must be finite and symmetric");
-  }
-  if (!out.check.ok()) return out;
-  IncrementalCalibration& s = out.value;
+  if (!check.ok()) return check;
+  IncrementalCalibration s;
   s.X_ = X;
   s.Z_ = Z;
   s.noise_ = noise;
   s.information_ = 0.5 * (information + information.transpose());
   s.has_all_pairs_ = false;
   s.options_ = options;
-  return out;
+  return s;
 }
 
 Check IncrementalCalibration::Add(const std::vector<PosePair>& pairs) {

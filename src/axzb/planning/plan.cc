@@ -277,11 +277,10 @@ double NormalizedTrace(const Eigen::Matrix<double, 12, 12>& covariance, const No
 }
 
 StatusOr<Plan> PlanStations(const PlanInput& input, const PlanOptions& options) {
-  StatusOr<Plan> out;
+  Plan out;
   std::string error;
   if (!options.IsValid(&error)) {
-    out.check = Check::Fail(Status::kInvalidOptions, error);
-    return out;
+    return Check::Fail(Status::kInvalidOptions, error);
   }
   Check check = CheckRigid(input.X, "X");
   if (check.ok()) check = CheckRigid(input.Z, "Z");
@@ -298,8 +297,7 @@ StatusOr<Plan> PlanStations(const PlanInput& input, const PlanOptions& options) 
                     " candidates for " + std::to_string(options.count) + " stations");
   }
   if (!check.ok()) {
-    out.check = check;
-    return out;
+    return check;
   }
 
   // The noise-free pair of every candidate at (X, Z), its whitened Jacobian
@@ -406,16 +404,16 @@ StatusOr<Plan> PlanStations(const PlanInput& input, const PlanOptions& options) 
     station.base_from_flange = input.candidates[c];
     const StatusOr<Uncertainty> u = UncertaintyFromInformation(F);
     if (u.ok()) station.expected = u.value;
-    out.value.stations.push_back(station);
+    out.stations.push_back(station);
   }
-  out.value.normalized_trace = trace_of(chosen_set);
-  out.value.greedy_normalized_trace = greedy_trace;
-  out.value.exchanges = exchanges;
-  out.value.guard_rounds = guard_rounds;
-  if (random_median) out.value.random_median_rms = random_median->cwiseSqrt();
-  if (out.value.random_median_rms) {
-    (*out.value.random_median_rms)(0) *= kDegPerRad;
-    (*out.value.random_median_rms)(2) *= kDegPerRad;
+  out.normalized_trace = trace_of(chosen_set);
+  out.greedy_normalized_trace = greedy_trace;
+  out.exchanges = exchanges;
+  out.guard_rounds = guard_rounds;
+  if (random_median) out.random_median_rms = random_median->cwiseSqrt();
+  if (out.random_median_rms) {
+    (*out.random_median_rms)(0) *= kDegPerRad;
+    (*out.random_median_rms)(2) *= kDegPerRad;
   }
   return out;
 }

@@ -7,10 +7,9 @@
 namespace axzb {
 
 StatusOr<SimulationOptions> ToSimulationOptions(const NamedSimulationOptions& named) {
-  StatusOr<SimulationOptions> out;
-  auto fail = [&out](const std::string& message) {
-    out.check = Check::Fail(Status::kInvalidOptions, message);
-    return out;
+  SimulationOptions out;
+  auto fail = [](const std::string& message) {
+    return Check::Fail(Status::kInvalidOptions, message);
   };
   const std::optional<Robot> robot = StringToRobot(named.robot);
   if (!robot) return fail("unknown robot '" + named.robot + "' (known: " + RobotNames() + ")");
@@ -18,7 +17,7 @@ StatusOr<SimulationOptions> ToSimulationOptions(const NamedSimulationOptions& na
   if (!distribution) {
     return fail("unknown noise distribution '" + named.distribution + "' (known: uniform, gaussian)");
   }
-  SimulationOptions& o = out.value;
+  SimulationOptions& o = out;
   o.robot = *robot;
   o.distribution = *distribution;
   o.noise_case = static_cast<NoiseCase>(named.noise_case);

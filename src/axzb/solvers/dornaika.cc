@@ -60,7 +60,7 @@ std::vector<SummaryField> DornaikaSummary::Fields() const {
 Solution<DornaikaSummary> SolveDornaika(const Problem& problem, const DornaikaOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kDornaika, problem, options,
                                                      options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::DornaikaCore(problem, options);
 }
 
@@ -93,7 +93,7 @@ Solution<DornaikaSummary> internal::DornaikaCore(const Problem& problem,
   TranslationNormalEquations translations;
   for (const PosePair& pair : pairs) translations.Add(pair);
   const Check t = translations.SolveInto(&result.X, &result.Z);
-  if (!t.ok()) return Failure(t);
+  if (!t.ok()) return t;
   result.status = Status::kOk;
   return result;
 }

@@ -81,7 +81,7 @@ Solution<DornaikaLmSummary> SolveDornaikaLm(const Problem& problem,
                                             const DornaikaLmOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kDornaikaLm, problem, options,
                                                      options.zhuang.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::DornaikaLmCore(problem, options);
 }
 

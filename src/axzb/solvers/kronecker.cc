@@ -101,7 +101,7 @@ Solution<KroneckerSummary> SolveBalanced(const KroneckerNormalEquations& normal,
   result.Z.rotation = ProjectToSO3(RowMajorUnvec(y.segment<9>(kKronColRz)));
   if (options.resolve_translations) {
     const Check t = normal.translations().SolveInto(&result.X, &result.Z);
-    if (!t.ok()) return Failure(t);
+    if (!t.ok()) return t;
   } else {
     result.X.translation = y.segment<3>(kKronColTx) / f;
     result.Z.translation = y.segment<3>(kKronColTz) / f;
@@ -115,7 +115,7 @@ Solution<KroneckerSummary> SolveBalanced(const KroneckerNormalEquations& normal,
 Solution<KroneckerSummary> SolveKronecker(const Problem& problem, const KroneckerOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kKronecker, problem, options,
                                                      options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::KroneckerCore(problem, options);
 }
 

@@ -36,7 +36,7 @@ Solution<KroneckerPaperSummary> SolveKroneckerPaper(const Problem& problem,
                                                     const KroneckerPaperOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kKroneckerPaper, problem, options,
                                                      options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::KroneckerPaperCore(problem, options);
 }
 

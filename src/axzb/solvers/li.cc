@@ -78,7 +78,7 @@ std::vector<SummaryField> LiSummary::Fields() const {
 Solution<LiSummary> SolveLi(const Problem& problem, const LiOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kLi, problem, options,
                                                      options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::LiCore(problem, options);
 }
 
@@ -114,9 +114,9 @@ Solution<LiSummary> internal::LiCore(const Problem& problem, const LiOptions& op
   result.summary.rotation_scale_x = std::cbrt(std::abs(M_X.determinant()));
   result.summary.rotation_scale_z = std::cbrt(std::abs(M_Z.determinant()));
   const StatusOr<Eigen::Matrix3d> R_X = OrthonormalizeBlock(M_X, "Li's least-squares solution");
-  if (!R_X.ok()) return Failure(R_X.check);
+  if (!R_X.ok()) return R_X.check;
   const StatusOr<Eigen::Matrix3d> R_Z = OrthonormalizeBlock(M_Z, "Li's least-squares solution");
-  if (!R_Z.ok()) return Failure(R_Z.check);
+  if (!R_Z.ok()) return R_Z.check;
 
   // Step 3.
   result.X = Rigid3(R_X.value, y.segment<3>(kKronColTx - 1));

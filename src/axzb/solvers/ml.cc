@@ -187,7 +187,7 @@ Rigid3 Retract(const Rigid3& T, const Eigen::Matrix<double, 6, 1>& d) {
 Solution<MlSummary> SolveMl(const Problem& problem, const MlOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kMl, problem, options,
                                                  options.start.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::MlCore(problem, options);
 }
 
@@ -203,7 +203,7 @@ Solution<MlSummary> RefineMl(const Problem& problem, const Rigid3& X0, const Rig
                                            options.start.observability_tolerance_rad);
   if (check.ok()) check = CheckRigid(X0, "initial X");
   if (check.ok()) check = CheckRigid(Z0, "initial Z");
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::RefineMlCore(problem, X0, Z0, options);
 }
 

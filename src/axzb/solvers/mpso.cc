@@ -183,8 +183,7 @@ double Spread(const std::vector<Eigen::Vector3d>& t) {
 }
 
 StatusOr<Setup> Prepare(const Problem& problem, const MpsoOptions& options) {
-  StatusOr<Setup> out;
-  Setup& s = out.value;
+  Setup s;
   const std::vector<PosePair>& pairs = problem.pairs;
   s.n = static_cast<int>(pairs.size());
   s.L0 = CharacteristicLength(pairs);
@@ -216,10 +215,9 @@ StatusOr<Setup> Prepare(const Problem& problem, const MpsoOptions& options) {
   const double bound_z = std::sqrt(2.0 * n * (Spread(ua) + Spread(ub)) / denominator);
   if ((!options.range_tX && !(std::isfinite(bound_x) && bound_x > 0.0)) ||
       (!options.range_tZ && !(std::isfinite(bound_z) && bound_z > 0.0))) {
-    out.check = Check::Fail(Status::kDegenerate,
+    return Check::Fail(Status::kDegenerate,
                             "degenerate motion: the rotations do not bound the translations; "
                             "give range_tX and range_tZ");
-    return out;
   }
   for (int i = 0; i < 8; ++i) s.half[i] = 1.0;
   const auto set_box = [&](const std::optional<MpsoBox>& box, double bound, int at) {
@@ -234,7 +232,7 @@ StatusOr<Setup> Prepare(const Problem& problem, const MpsoOptions& options) {
   };
   set_box(options.range_tX, bound_x, kTx);
   set_box(options.range_tZ, bound_z, kTz);
-  return out;
+  return s;
 }
 
 // mu1 and mu2 of (16), mu2 per squared data unit (header: weights).
@@ -549,13 +547,13 @@ SwarmRun RunSwarm(const Setup& s, const Fitness& fitness, const Matrix25& root,
 Solution<MpsoSummary> SolveMpso(const Problem& problem, const MpsoOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
                                                  options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::MpsoCore(problem, options);
 }
 
 Solution<MpsoSummary> internal::MpsoCore(const Problem& problem, const MpsoOptions& options) {
   const StatusOr<Setup> prepared = Prepare(problem, options);
-  if (!prepared.ok()) return Failure(prepared.check);
+  if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   const Eigen::Vector3d tx_center(s.center[kTx], s.center[kTx + 1], s.center[kTx + 2]);
   const Weights weights = ModelWeights(s, s.L0 * tx_center.norm());
@@ -644,30 +642,25 @@ Solution<MpsoSummary> internal::MpsoCore(const Problem& problem, const MpsoOptio
 
 StatusOr<double> MpsoFitness(const Problem& problem, const Rigid3& X, const Rigid3& Z,
                              const MpsoOptions& options) {
-  StatusOr<double> out;
-  out.check = internal::CheckSolverInput(Method::kMpso, problem, options,
-                                         options.observability_tolerance_rad);
-  if (!out.ok()) return out;
+  const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
+                                                 options.observability_tolerance_rad);
+  if (!check.ok()) return check;
   const StatusOr<Setup> prepared = Prepare(problem, options);
-  if (!prepared.ok()) {
-    out.check = prepared.check;
-    return out;
-  }
+  if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   const Rigid3 X_internal(X.rotation, X.translation / s.L0);
   const Rigid3 Z_internal(Z.rotation, Z.translation / s.L0);
   const Weights w = ModelWeights(s, X.translation.norm());
-  out.value = (SquareRoot(s, w) * Stack(X_internal, Z_internal)).squaredNorm();
-  return out;
+  return (SquareRoot(s, w) * Stack(X_internal, Z_internal)).squaredNorm();
 }
 
 Solution<MpsoSummary> PolishMpso(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
                                  const MpsoOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
                                                  options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   const StatusOr<Setup> prepared = Prepare(problem, options);
-  if (!prepared.ok()) return Failure(prepared.check);
+  if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   Solution<MpsoSummary> result;
   MpsoSummary& summary = result.summary;

@@ -33,7 +33,7 @@ std::vector<SummaryField> ShahSummary::Fields() const {
 Solution<ShahSummary> SolveShah(const Problem& problem, const ShahOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kShah, problem, options,
                                                      options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::ShahCore(problem, options);
 }
 
@@ -74,15 +74,15 @@ Solution<ShahSummary> internal::ShahCore(const Problem& problem, const ShahOptio
 
   // Step 2.
   const StatusOr<Eigen::Matrix3d> R_X = OrthonormalizeBlock(RowMajorUnvec(v1), "the Kronecker solution");
-  if (!R_X.ok()) return Failure(R_X.check);
+  if (!R_X.ok()) return R_X.check;
   const StatusOr<Eigen::Matrix3d> R_Z = OrthonormalizeBlock(RowMajorUnvec(u1), "the Kronecker solution");
-  if (!R_Z.ok()) return Failure(R_Z.check);
+  if (!R_Z.ok()) return R_Z.check;
 
   // Step 3.
   result.X.rotation = R_X.value;
   result.Z.rotation = R_Z.value;
   const Check t = translations.SolveInto(&result.X, &result.Z);
-  if (!t.ok()) return Failure(t);
+  if (!t.ok()) return t;
   result.status = Status::kOk;
   return result;
 }

@@ -25,9 +25,8 @@ struct SummaryField {
 };
 
 template <typename Summary>
-struct Solution {
-  Status status = Status::kInvalidInput;
-  std::string message;  // empty when kOk and nothing to say
+struct Solution : Outcome {
+  using Outcome::Outcome;  // `return Failure(status, message);`
 
   Rigid3 X;  // camera_from_flange (problem.h)
   Rigid3 Z;  // world_from_base
@@ -37,26 +36,7 @@ struct Solution {
   std::vector<std::string> warnings;
   // Methods that estimate it (ml).
   std::optional<Uncertainty> uncertainty;
-
-  bool ok() const { return status == Status::kOk; }
 };
-
-// A failed solve of any kind: `return Failure(status, message);` converts
-// to the function's result type.
-struct Failed {
-  Status status;
-  std::string message;
-  template <typename Summary>
-  operator Solution<Summary>() const {
-    Solution<Summary> s;
-    s.status = status;
-    s.message = message;
-    return s;
-  }
-};
-
-inline Failed Failure(Status status, std::string message) { return {status, std::move(message)}; }
-inline Failed Failure(const Check& check) { return {check.status, check.message}; }
 
 }  // namespace axzb
 

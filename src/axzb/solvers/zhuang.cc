@@ -34,7 +34,7 @@ std::vector<SummaryField> ZhuangSummary::Fields() const {
 Solution<ZhuangSummary> SolveZhuang(const Problem& problem, const ZhuangOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kZhuang, problem, options,
                                                      options.observability_tolerance_rad);
-  if (!check.ok()) return Failure(check);
+  if (!check.ok()) return check;
   return internal::ZhuangCore(problem, options);
 }
 
@@ -101,7 +101,7 @@ Solution<ZhuangSummary> internal::ZhuangCore(const Problem& problem, const Zhuan
   TranslationNormalEquations translations;
   for (const PosePair& pair : pairs) translations.Add(pair);
   const Check t = translations.SolveInto(&result.X, &result.Z);
-  if (!t.ok()) return Failure(t);
+  if (!t.ok()) return t;
   result.status = Status::kOk;
   return result;
 }

@@ -7,31 +7,29 @@ namespace axzb::internal {
 using nlohmann::json;
 
 StatusOr<Eigen::Matrix4d> ParseMatrix4Json(const json& j, const std::string& where) {
-  StatusOr<Eigen::Matrix4d> out;
+  Eigen::Matrix4d out;
   const auto invalid = [](const std::string& m) { return Check::Fail(Status::kInvalidInput, m); };
   const std::string shape = where + ": must be a 4x4 array of numbers (row-major, [[r11, r12, r13, t1], ...])";
   if (!j.is_array() || j.size() != 4) {
-    out.check = invalid(shape + (j.is_array() ? ", got " + std::to_string(j.size()) + " rows" : ""));
-    return out;
+    return invalid(shape + (j.is_array() ? ", got " + std::to_string(j.size()) + " rows" : ""));
   }
   for (int r = 0; r < 4; ++r) {
     const json& row = j[r];
     if (!row.is_array() || row.size() != 4) {
-      out.check = invalid(shape + ", row " + std::to_string(r) +
+      return invalid(shape + ", row " + std::to_string(r) +
                           (row.is_array() ? " has " + std::to_string(row.size()) + " entries"
                                           : " is not an array"));
-      return out;
     }
     for (int c = 0; c < 4; ++c) {
       if (!row[c].is_number()) {
-        out.check = invalid(where + "[" + std::to_string(r) + "][" + std::to_string(c) +
+        return invalid(where + "[" + std::to_string(r) + "][" + std::to_string(c) +
                             "]: must be a number, got " + std::string(row[c].type_name()));
-        return out;
       }
-      out.value(r, c) = row[c].get<double>();
+      out(r, c) = row[c].get<double>();
     }
   }
-  out.check = CheckHomogeneous(out.value, where);
+  const Check homogeneous = CheckHomogeneous(out, where);
+  if (!homogeneous.ok()) return homogeneous;
   return out;
 }
 
