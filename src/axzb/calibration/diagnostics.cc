@@ -14,6 +14,7 @@
 #include "axzb/core/validate.h"
 #include "axzb/model/metrics.h"
 #include "axzb/model/noise.h"
+#include "axzb/model/observability.h"
 #include "axzb/model/residual.h"
 #include "axzb/model/uncertainty.h"
 #include "axzb/numerics/information.h"
@@ -46,7 +47,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kMaxSpreadPairs = 200;
 
 std::string Fmt(const char* format, double v) {
   char buffer[64];
@@ -69,28 +69,14 @@ Eigen::Vector3d Canonical(const Eigen::Vector3d& v) {
 }
 
 void MeasureMotion(const std::vector<PosePair>& used, Diagnostics* d) {
-  std::vector<const PosePair*> stations;
-  const size_t n = used.size();
-  const size_t m = std::min<size_t>(n, kMaxSpreadPairs);
-  for (size_t k = 0; k < m; ++k) stations.push_back(&used[k * n / m]);
-  Eigen::Matrix3Xd w(3, m * (m - 1) / 2);
-  double max_angle = 0.0, min_angle = kInf;
-  int col = 0;
-  for (size_t i = 0; i < m; ++i) {
-    for (size_t j = i + 1; j < m; ++j) {
-      const Eigen::Vector3d flange_i_w = LogSO3(stations[i]->B.rotation.transpose() * stations[j]->B.rotation);
-      w.col(col++) = flange_i_w;
-      max_angle = std::max(max_angle, flange_i_w.norm());
-      min_angle = std::min(min_angle, flange_i_w.norm());
-    }
-  }
-  d->max_relative_rotation_deg = kDegPerRad * max_angle;
-  d->min_relative_rotation_deg = kDegPerRad * min_angle;
-  const Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(w, Eigen::ComputeFullU);
-  const Eigen::VectorXd s = svd.singularValues() / std::sqrt(double(w.cols()));
-  for (int k = 0; k < 3; ++k) d->rotation_spread_deg(k) = k < s.size() ? kDegPerRad * s(k) : 0.0;
-  d->axis_spread_deg = s(0) > 0.0 ? 2.0 * kDegPerRad * std::atan(s.size() > 1 ? s(1) / s(0) : 0.0) : 0.0;
-  d->dominant_axis = Canonical(svd.matrixU().col(0));
+  std::vector<Eigen::Matrix3d> flange_rotations;
+  for (const PosePair& pair : used) flange_rotations.push_back(pair.B.rotation);
+  const MotionSummary motion = SummarizeMotion(flange_rotations);
+  d->max_relative_rotation_deg = motion.max_relative_rotation_deg;
+  d->min_relative_rotation_deg = motion.min_relative_rotation_deg;
+  d->rotation_spread_deg = motion.rotation_spread_deg;
+  d->axis_spread_deg = motion.axis_spread_deg;
+  d->dominant_axis = motion.dominant_axis;
 }
 
 RotationDetermination Determination(const Eigen::Matrix3d& C_w) {

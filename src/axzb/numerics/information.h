@@ -26,6 +26,10 @@ struct InformationInverse {
   // lambda_max / lambda_min of Fn; infinity when singular.
   double condition = std::numeric_limits<double>::infinity();
   Eigen::Matrix<double, N, N> covariance;  // meaningless when singular
+  // When singular: the directions F does not determine, one per column, in
+  // the parameters' own units (D v for the eigenvectors v of Fn at or below
+  // the threshold), each of unit norm.
+  Eigen::Matrix<double, N, Eigen::Dynamic> null_space;
 };
 
 template <int N>
@@ -41,7 +45,13 @@ InformationInverse<N> InvertInformation(const Eigen::Matrix<double, N, N>& F) {
   if (eig.info() != Eigen::Success) return out;
   const Vector& lambda = eig.eigenvalues();  // ascending
   const double lo = lambda(0), hi = lambda(lambda.size() - 1);
-  if (!(lo > kSingularInformation * hi)) return out;
+  if (!(lo > kSingularInformation * hi)) {
+    int k = 0;
+    while (k < lambda.size() && !(lambda(k) > kSingularInformation * hi)) ++k;
+    out.null_space = d.asDiagonal() * eig.eigenvectors().leftCols(k);
+    out.null_space.colwise().normalize();
+    return out;
+  }
   out.singular = false;
   out.condition = hi / lo;
   const Matrix Cn =
