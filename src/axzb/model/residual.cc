@@ -49,6 +49,8 @@ PairLinearization LinearizePair(const PosePair& pair, const Rigid3& X, const Rig
   lin.jacobian.bottomRows<3>() = -dA.bottomRows<3>();
 
   lin.noise_b_jacobian = NoiseBJacobian(pair, X, Z);
+  lin.b_jacobian.topRows<3>() = -Jl_inv * lin.noise_b_jacobian.topRows<3>();
+  lin.b_jacobian.bottomRows<3>() = -lin.noise_b_jacobian.bottomRows<3>();
   return lin;
 }
 

@@ -35,6 +35,9 @@ struct PairLinearization {
   Vector6d residual;       // e_i = (rotation, translation)
   Matrix6x12d jacobian;    // d e_i / d(w_X, v_X, w_Z, v_Z), exact
   Matrix6d noise_b_jacobian;  // J_Bi: d A^_i / d n_Bi, first order
+  // d e_i / d(w_B, v_B) for B_i perturbed as (R_B Exp(w_B), t_B + v_B),
+  // exact: -diag(Jl^-1(e_rot), I) J_Bi.
+  Matrix6d b_jacobian;
 };
 PairLinearization LinearizePair(const PosePair& pair, const Rigid3& X, const Rigid3& Z);
 

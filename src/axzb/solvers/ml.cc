@@ -7,17 +7,16 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Geometry>
-#include <ceres/ceres.h>
 
-#include "axzb/core/internal/quaternion.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/noise.h"
 #include "axzb/model/residual.h"
 #include "axzb/model/uncertainty.h"
+#include "axzb/numerics/information.h"
 #include "axzb/solvers/internal/cores.h"
 #include "axzb/solvers/internal/input.h"
+#include "axzb/solvers/internal/ml_objective.h"
 
 namespace axzb {
 
@@ -26,8 +25,8 @@ bool MlOptions::IsValid(std::string* error) const {
     *error = "ml: max_iterations must be at least 1";
     return false;
   }
-  if (polish_steps < 0) {
-    *error = "ml: polish_steps must be >= 0";
+  if (max_noise_rounds < 1) {
+    *error = "ml: max_noise_rounds must be at least 1";
     return false;
   }
   if (!(std::isfinite(loss_scale) && loss_scale > 0.0)) {
@@ -57,129 +56,245 @@ std::vector<SummaryField> MlSummary::Fields() const {
   std::vector<SummaryField> fields = {{"start_cost", start_cost},
                                       {"final_cost", final_cost},
                                       {"iterations", static_cast<double>(iterations)},
-                                      {"polish_steps", static_cast<double>(polish_steps)},
+                                      {"starts", static_cast<double>(starts)},
+                                      {"refined_starts", static_cast<double>(refined_starts)},
+                                      {"minima", static_cast<double>(minima)},
+                                      {"decrement", decrement},
                                       {"noise_estimated", noise_estimated ? 1.0 : 0.0}};
   if (noise_estimated) {
     fields.push_back({"estimated_rotation_sigma_deg", estimated_rotation_sigma_deg});
+    fields.push_back({"estimated_rotation_sigma_b_deg", estimated_rotation_sigma_b_deg});
     fields.push_back({"estimated_translation_sigma", estimated_translation_sigma});
+    fields.push_back({"noise_rounds", static_cast<double>(noise_rounds)});
   }
   return fields;
 }
 
 namespace {
 
-// The whitened residuals L_i^-1 e_i of all pairs (ML), as one Ceres
-// residual block of 6n rows: X and Z are converted once per evaluation and
-// Ceres' per-block bookkeeping is paid once, not n times. Under a robust
-// loss (applied per block) each pair is its own block: `count` pairs from
-// `first`.
-class AllPairsCost final : public ceres::CostFunction {
- public:
-  AllPairsCost(const std::vector<PosePair>& pairs, const std::vector<Matrix6d>& whitening,
-               size_t first, size_t count)
-      : pairs_(pairs), whitening_(whitening), first_(first), count_(count) {
-    set_num_residuals(6 * static_cast<int>(count));
-    *mutable_parameter_block_sizes() = {4, 3, 4, 3};
-  }
-
-  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
-    const Rigid3 X = ToRigid(params[0], params[1]);
-    const Rigid3 Z = ToRigid(params[2], params[3]);
-    const int n = static_cast<int>(count_);
-    const std::vector<PosePair>::const_iterator pairs = pairs_.begin() + first_;
-    const std::vector<Matrix6d>::const_iterator whitening = whitening_.begin() + first_;
-    Eigen::Map<Eigen::VectorXd> r(residuals, 6 * n);
-    if (jacobians == nullptr) {
-      for (int i = 0; i < n; ++i) r.segment<6>(6 * i) = whitening[i] * PairError(pairs[i], X, Z);
-      return true;
-    }
-    const Eigen::Matrix<double, 3, 4> Gx = QuaternionToTangent(params[0]);
-    const Eigen::Matrix<double, 3, 4> Gz = QuaternionToTangent(params[2]);
-    using Rows4 = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>;
-    using Rows3 = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
-    for (int i = 0; i < n; ++i) {
-      const PairLinearization lin = LinearizePair(pairs[i], X, Z);
-      r.segment<6>(6 * i) = whitening[i] * lin.residual;
-      const Matrix6x12d J = whitening[i].lazyProduct(lin.jacobian);
-      if (jacobians[0]) Rows4(jacobians[0], 6 * n, 4).middleRows<6>(6 * i) = J.leftCols<3>() * Gx;
-      if (jacobians[1]) Rows3(jacobians[1], 6 * n, 3).middleRows<6>(6 * i) = J.middleCols<3>(3);
-      if (jacobians[2]) Rows4(jacobians[2], 6 * n, 4).middleRows<6>(6 * i) = J.middleCols<3>(6) * Gz;
-      if (jacobians[3]) Rows3(jacobians[3], 6 * n, 3).middleRows<6>(6 * i) = J.rightCols<3>();
-    }
-    return true;
-  }
-
- private:
-  const std::vector<PosePair>& pairs_;
-  const std::vector<Matrix6d>& whitening_;
-  const size_t first_, count_;
+// A closed-form start.
+struct Start {
+  std::string method;
+  Rigid3 X, Z;
 };
 
-// L_i^-1 with S_i = L_i L_i^T, by forward substitution (Eigen's
-// triangular solve with a matrix right-hand side takes its dynamic-size path).
-Matrix6d Whitening(const Matrix6d& S) {
-  const Eigen::LLT<Matrix6d> llt(S);
-  const Matrix6d L = llt.matrixL();
-  Matrix6d W = Matrix6d::Zero();
-  for (int j = 0; j < 6; ++j) {
-    W(j, j) = 1.0 / L(j, j);
-    for (int i = j + 1; i < 6; ++i) {
-      double sum = 0.0;
-      for (int k = j; k < i; ++k) sum += L(i, k) * W(k, j);
-      W(i, j) = -sum / L(i, i);
+std::vector<Start> StartsOf(const Problem& problem, const MlOptions& options) {
+  std::vector<Start> starts;
+  const auto add = [&](const char* name, const auto& solution) {
+    if (!solution.ok()) return;
+    starts.push_back({name, Rigid3(ProjectToSO3(solution.X.rotation), solution.X.translation),
+                      Rigid3(ProjectToSO3(solution.Z.rotation), solution.Z.translation)});
+  };
+  add("kronecker", internal::KroneckerCore(problem, options.start));
+  if (!options.all_starts) return starts;
+  add("shah", internal::ShahCore(problem, ShahOptions()));
+  add("zhuang", internal::ZhuangCore(problem, ZhuangOptions()));
+  add("dornaika", internal::DornaikaCore(problem, DornaikaOptions()));
+  add("li", internal::LiCore(problem, LiOptions()));
+  return starts;
+}
+
+// One refinement from one start, with its noise rounds.
+struct Fit {
+  std::string method;
+  internal::MlMinimization minimization;
+  NoiseModel model;
+  int rounds = 0;
+  // What starts are compared by: the objective with a given model; with an
+  // estimated one, the Gaussian negative log-likelihood with its
+  // log-determinants (header).
+  double score = 0.0;
+};
+
+internal::MlRho RhoOf(const MlOptions& options) {
+  internal::MlRho rho;
+  rho.loss = options.loss;
+  rho.scale = options.loss_scale;
+  return rho;
+}
+
+bool Settled(const NoiseModel& a, const NoiseModel& b) {
+  const auto close = [](double x, double y) { return std::abs(x - y) <= 1e-6 * std::max(x, y); };
+  return close(a.A.rotation_rad, b.A.rotation_rad) && close(a.A.translation, b.A.translation) &&
+         close(a.B.rotation_rad, b.B.rotation_rad) && close(a.B.translation, b.B.translation);
+}
+
+// 1/2 sum_i log det S_i under `model` at the estimate (the part of the
+// Gaussian likelihood the objective leaves out).
+double HalfLogDeterminants(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
+                           const NoiseModel& model) {
+  double sum = 0.0;
+  for (const PosePair& pair : pairs) {
+    const Eigen::LLT<Matrix6d> llt(ResidualCovariance(NoiseBJacobian(pair, X, Z), model));
+    sum += llt.matrixLLT().diagonal().array().log().sum();
+  }
+  return sum;
+}
+
+// All rotation noise on A: the estimated model when the data do not
+// determine B's share (header).
+NoiseModel FoldedOnA(NoiseModel model) {
+  model.A.rotation_rad = std::hypot(model.A.rotation_rad, model.B.rotation_rad);
+  model.B.rotation_rad = 0.0;
+  return model;
+}
+
+// B's share of the rotation noise is told apart through the lever arm
+// p = R_X^T t_X (EstimateNoise), so it counts only where the estimate
+// determines |t_X| to 10%: otherwise the weights would follow an uncertain
+// lever arm.
+bool LeverArmDetermined(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
+                        const NoiseModel& model) {
+  const InformationInverse<12> inverse = InvertInformation(InformationMatrix(pairs, X, Z, model));
+  if (inverse.singular) return false;
+  const double sigma = std::sqrt(inverse.covariance.block<3, 3>(3, 3).trace());
+  return sigma <= 0.1 * X.translation.norm();
+}
+
+Fit FitFromStart(const Problem& problem, const std::optional<NoiseModel>& given, const Start& start,
+                 const MlOptions& options) {
+  const std::vector<PosePair>& pairs = problem.pairs;
+  Fit fit;
+  fit.method = start.method;
+  bool split = true;  // B's share of the rotation noise estimated, while the lever arm allows
+  const auto estimate = [&](const Rigid3& X, const Rigid3& Z) {
+    const NoiseModel m = EstimateNoise(pairs, X, Z);
+    return split ? m : FoldedOnA(m);
+  };
+  fit.model = given ? *given : estimate(start.X, start.Z);
+  internal::MlState state = internal::StartState(internal::TermsOf(pairs, fit.model), {{start.X}, {start.Z}});
+  const int rounds = given ? 1 : options.max_noise_rounds;
+  for (fit.rounds = 1; fit.rounds <= rounds; ++fit.rounds) {
+    const std::vector<internal::MlTerm> terms = internal::TermsOf(pairs, fit.model);
+    fit.minimization = internal::MinimizeMlObjective(terms, RhoOf(options), state, options.max_iterations);
+    state = fit.minimization.state;
+    if (given) break;
+    const Rigid3& X = state.unknowns.X[0];
+    const Rigid3& Z = state.unknowns.Z[0];
+    if (split && fit.model.B.rotation_rad > 0.0 && !LeverArmDetermined(pairs, X, Z, fit.model)) {
+      split = false;
+    }
+    const NoiseModel next = estimate(X, Z);
+    if (Settled(next, fit.model)) break;
+    fit.model = next;
+  }
+  fit.rounds = std::min(fit.rounds, rounds);
+  fit.score = fit.minimization.objective;
+  if (!given) {
+    fit.score += HalfLogDeterminants(pairs, state.unknowns.X[0], state.unknowns.Z[0], fit.model);
+  }
+  return fit;
+}
+
+Eigen::Matrix<double, 12, 1> Difference(const Rigid3& X, const Rigid3& Z, const Rigid3& X0,
+                                        const Rigid3& Z0) {
+  Eigen::Matrix<double, 12, 1> d;
+  d << LogSO3(X.rotation.transpose() * X0.rotation), X0.translation - X.translation,
+      LogSO3(Z.rotation.transpose() * Z0.rotation), Z0.translation - Z.translation;
+  return d;
+}
+
+// The start lies in the basin of `fit`'s minimum: one Gauss-Newton step
+// from it lands within one standard deviation of that minimum (header).
+bool InBasinOf(const Fit& fit, const Eigen::MatrixXd& information, const Problem& problem,
+               const Start& start, const MlOptions& options) {
+  const std::vector<internal::MlTerm> terms = internal::TermsOf(problem.pairs, fit.model);
+  const internal::MlUnknowns landing = internal::GaussNewtonLanding(
+      terms, RhoOf(options), internal::StartState(terms, {{start.X}, {start.Z}}));
+  const internal::MlState& minimum = fit.minimization.state;
+  const Eigen::Matrix<double, 12, 1> d =
+      Difference(minimum.unknowns.X[0], minimum.unknowns.Z[0], landing.X[0], landing.Z[0]);
+  return d.dot(information * d) <= 1.0;
+}
+
+Solution<MlSummary> Refine(const Problem& problem, const std::vector<Start>& starts,
+                           const MlOptions& options) {
+  const std::optional<NoiseModel> given = GivenNoise(problem);
+  std::vector<Fit> fits;
+  std::vector<Eigen::MatrixXd> information;
+  for (const Start& start : starts) {
+    bool known = false;
+    for (size_t k = 0; k < fits.size() && !known; ++k) {
+      known = InBasinOf(fits[k], information[k], problem, start, options);
+    }
+    if (known) continue;
+    fits.push_back(FitFromStart(problem, given, start, options));
+    const internal::MlState& s = fits.back().minimization.state;
+    information.push_back(internal::MlInformation(internal::TermsOf(problem.pairs, fits.back().model), s));
+  }
+  // Distinct minima among the refinements: farther apart than 1e-6 of their
+  // scale in the information metric.
+  size_t best = 0;
+  for (size_t k = 1; k < fits.size(); ++k) {
+    const bool usable = fits[k].minimization.converged || !fits[best].minimization.converged;
+    if (usable && fits[k].score < fits[best].score) best = k;
+  }
+  int minima = 0;
+  for (size_t k = 0; k < fits.size(); ++k) {
+    bool same = false;
+    for (size_t j = 0; j < k && !same; ++j) {
+      const Eigen::Matrix<double, 12, 1> d =
+          Difference(fits[j].minimization.state.unknowns.X[0], fits[j].minimization.state.unknowns.Z[0],
+                     fits[k].minimization.state.unknowns.X[0], fits[k].minimization.state.unknowns.Z[0]);
+      same = d.dot(information[j] * d) <= 1e-6;
+    }
+    if (!same) ++minima;
+  }
+
+  const Fit& fit = fits[best];
+  const internal::MlMinimization& m = fit.minimization;
+  if (!m.converged) {
+    char message[240];
+    std::snprintf(message, sizeof(message),
+                  "ml: did not reach a minimum in %d iterations (the cost would still fall by %.3g "
+                  "by a Newton step); the data may not determine X and Z",
+                  m.iterations, m.decrement);
+    return Failure(Status::kNoConvergence, message);
+  }
+  Solution<MlSummary> result;
+  result.MarkOk();
+  result.X = m.state.unknowns.X[0];
+  result.Z = m.state.unknowns.Z[0];
+  MlSummary& summary = result.summary;
+  summary.start_cost = m.start_objective;
+  summary.final_cost = m.objective;
+  summary.iterations = m.iterations;
+  summary.starts = static_cast<int>(starts.size());
+  summary.refined_starts = static_cast<int>(fits.size());
+  summary.minima = minima;
+  summary.start_method = fit.method;
+  summary.decrement = m.decrement;
+  summary.noise_estimated = !given.has_value();
+  if (minima > 1) {
+    result.warnings.push_back("ml: the cost has " + std::to_string(minima) +
+                              " local minima among the closed-form starts; the lowest (from " +
+                              fit.method + ") is returned");
+  }
+  if (!given) {
+    summary.estimated_rotation_sigma_deg = fit.model.A.rotation_rad * kDegPerRad;
+    summary.estimated_rotation_sigma_b_deg = fit.model.B.rotation_rad * kDegPerRad;
+    summary.estimated_translation_sigma = fit.model.A.translation;
+    summary.noise_rounds = fit.rounds;
+    char note[260];
+    std::snprintf(note, sizeof(note),
+                  "%s: weights estimated from the residuals (rotation %.3g deg on A and %.3g deg on B, "
+                  "translation %.3g per axis)",
+                  problem.noise ? "the noise model is all zero, which gives no weights"
+                                : "no noise model given",
+                  summary.estimated_rotation_sigma_deg, summary.estimated_rotation_sigma_b_deg,
+                  summary.estimated_translation_sigma);
+    result.warnings.push_back(note);
+  }
+  if (options.compute_uncertainty) {
+    const StatusOr<Uncertainty> u =
+        UncertaintyFromInformation(InformationMatrix(problem.pairs, result.X, result.Z, fit.model));
+    if (u.ok()) {
+      result.uncertainty = u.value;
+    } else {
+      result.warnings.push_back("ml: no uncertainty: " + u.check.message);
     }
   }
-  return W;
-}
-
-// rho(s) and rho'(s) of a Ceres loss.
-double Rho(const ceres::LossFunction& loss, double s, int derivative) {
-  double rho[3];
-  loss.Evaluate(s, rho);
-  return rho[derivative];
-}
-
-// Half the objective: sum_i s_i, or sum_i rho(s_i) with a loss.
-double Cost(const std::vector<PosePair>& pairs, const std::vector<Matrix6d>& whitening,
-            const Rigid3& X, const Rigid3& Z, const ceres::LossFunction* loss) {
-  double cost = 0.0;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const double s = (whitening[i] * PairError(pairs[i], X, Z)).squaredNorm();
-    cost += loss ? Rho(*loss, s, 0) : s;
-  }
-  return 0.5 * cost;
-}
-
-// One Gauss-Newton step of (ML) in the tangent parametrization
-// (w_X, v_X, w_Z, v_Z), in one pass over the pairs; with a `reweight` model,
-// the whitening of every pair is first re-evaluated at (X, Z); with a loss,
-// each pair is weighted by rho'(s_i) (IRLS).
-Eigen::Matrix<double, 12, 1> GaussNewtonStep(const std::vector<PosePair>& pairs,
-                                             const NoiseModel* reweight,
-                                             std::vector<Matrix6d>& whitening,
-                                             const Rigid3& X, const Rigid3& Z,
-                                             const ceres::LossFunction* loss) {
-  Eigen::Matrix<double, 12, 12> F = Eigen::Matrix<double, 12, 12>::Zero();
-  Eigen::Matrix<double, 12, 1> g = Eigen::Matrix<double, 12, 1>::Zero();
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const PairLinearization lin = LinearizePair(pairs[i], X, Z);
-    if (reweight) whitening[i] = Whitening(ResidualCovariance(lin.noise_b_jacobian, *reweight));
-    const Matrix6x12d J = whitening[i].lazyProduct(lin.jacobian);
-    if (loss) {
-      const Vector6d r = whitening[i] * lin.residual;
-      const double weight = Rho(*loss, r.squaredNorm(), 1);
-      F.noalias() += weight * J.transpose().lazyProduct(J);
-      g.noalias() += weight * (J.transpose() * r);
-      continue;
-    }
-    F.noalias() += J.transpose().lazyProduct(J);
-    g.noalias() += J.transpose() * (whitening[i] * lin.residual);
-  }
-  return -F.ldlt().solve(g);
-}
-
-Rigid3 Retract(const Rigid3& T, const Eigen::Matrix<double, 6, 1>& d) {
-  return Rigid3(T.rotation * ExpSO3(d.head<3>()), T.translation + d.tail<3>());
+  return result;
 }
 
 }  // namespace
@@ -192,9 +307,13 @@ Solution<MlSummary> SolveMl(const Problem& problem, const MlOptions& options) {
 }
 
 Solution<MlSummary> internal::MlCore(const Problem& problem, const MlOptions& options) {
-  const Solution<KroneckerSummary> start = KroneckerCore(problem, options.start);
-  if (!start.ok()) return Failure(start.status, start.message);
-  return RefineMlCore(problem, start.X, start.Z, options);
+  const std::vector<Start> starts = StartsOf(problem, options);
+  if (starts.empty()) {
+    const Solution<KroneckerSummary> kronecker = KroneckerCore(problem, options.start);
+    return Failure(kronecker.ok() ? Status::kDegenerate : kronecker.status,
+                   kronecker.ok() ? "ml: no closed form gave a start" : kronecker.message);
+  }
+  return Refine(problem, starts, options);
 }
 
 Solution<MlSummary> RefineMl(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
@@ -209,132 +328,10 @@ Solution<MlSummary> RefineMl(const Problem& problem, const Rigid3& X0, const Rig
 
 Solution<MlSummary> internal::RefineMlCore(const Problem& problem, const Rigid3& X0,
                                            const Rigid3& Z0, const MlOptions& options) {
-  const std::vector<PosePair>& pairs = problem.pairs;
-  struct {
-    Rigid3 X, Z;
-  } start;
-  start.X = Rigid3(ProjectToSO3(X0.rotation), X0.translation);
-  start.Z = Rigid3(ProjectToSO3(Z0.rotation), Z0.translation);
-
-  const std::optional<NoiseModel> given = GivenNoise(problem);
-  const bool estimated = !given.has_value();
-  NoiseModel model = estimated ? EstimateNoise(pairs, start.X, start.Z) : *given;
-  const bool reweight = estimated || model.B.rotation_rad > 0.0 || model.B.translation > 0.0;
-
-  // Parameter blocks, Eigen quaternion order (x, y, z, w).
-  double qx[4], tx[3], qz[4], tz[3];
-  Eigen::Map<Eigen::Quaterniond>{qx} = Eigen::Quaterniond(start.X.rotation);
-  Eigen::Map<Eigen::Vector3d>{tx} = start.X.translation;
-  Eigen::Map<Eigen::Quaterniond>{qz} = Eigen::Quaterniond(start.Z.rotation);
-  Eigen::Map<Eigen::Vector3d>{tz} = start.Z.translation;
-
-  std::vector<Matrix6d> whitening(pairs.size());
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    whitening[i] = Whitening(ResidualCovariance(NoiseBJacobian(pairs[i], start.X, start.Z), model));
-  }
-
-  std::unique_ptr<ceres::LossFunction> loss;
-  if (options.loss == MlLoss::kHuber) loss = std::make_unique<ceres::HuberLoss>(options.loss_scale);
-  if (options.loss == MlLoss::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
-
-  ceres::Problem::Options problem_options;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem ceres_problem(problem_options);
-  ceres::EigenQuaternionManifold quaternion_manifold;
-  if (loss) {
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      ceres_problem.AddResidualBlock(new AllPairsCost(pairs, whitening, i, 1), loss.get(), qx, tx, qz, tz);
-    }
-  } else {
-    ceres_problem.AddResidualBlock(new AllPairsCost(pairs, whitening, 0, pairs.size()), nullptr, qx, tx,
-                                   qz, tz);
-  }
-  ceres_problem.SetManifold(qx, &quaternion_manifold);
-  ceres_problem.SetManifold(qz, &quaternion_manifold);
-
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  // Loose enough to stop once the cost is flat to rounding; the
-  // Gauss-Newton polish below takes the estimate the rest of the way.
-  solver_options.function_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-14;
-  solver_options.parameter_tolerance = 1e-10;
-
-  // Levenberg-Marquardt from the closed form, at the start's weights.
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &ceres_problem, &summary);
-  if (summary.termination_type == ceres::FAILURE) {
-    return Failure(Status::kNoConvergence, "ml: the solver failed: " + summary.message);
-  }
-  const int iterations = static_cast<int>(summary.iterations.size()) - 1;
-  Rigid3 X = ToRigid(qx, tx), Z = ToRigid(qz, tz);
-
-  // Gauss-Newton from there, re-evaluating S_i (and an estimated noise
-  // model) at every step when they depend on X and Z. LM accepts steps by
-  // the cost, which rounding makes flat within ~1e-10 of the minimum; the
-  // gradient is still exact there, so these steps reach the fixed point to
-  // rounding (and the answer stops depending on the pair order or the length
-  // unit beyond that). A step that raises the cost ends the polish.
-  const double length = CharacteristicLength(pairs);
-  int polish_steps = 0;
-  for (; polish_steps < options.polish_steps; ++polish_steps) {
-    if (estimated) model = EstimateNoise(pairs, X, Z);
-    const Eigen::Matrix<double, 12, 1> step =
-        GaussNewtonStep(pairs, reweight ? &model : nullptr, whitening, X, Z, loss.get());
-    if (!step.allFinite()) break;
-    const Rigid3 X_new = Retract(X, step.head<6>()), Z_new = Retract(Z, step.tail<6>());
-    const double before = Cost(pairs, whitening, X, Z, loss.get());
-    if (Cost(pairs, whitening, X_new, Z_new, loss.get()) > before * (1.0 + 1e-12) + 1e-300) break;
-    X = X_new;
-    Z = Z_new;
-    const double moved = std::max(step.segment<3>(0).norm(), step.segment<3>(6).norm()) +
-                         (step.segment<3>(3).norm() + step.segment<3>(9).norm()) / length;
-    if (moved < 1e-14) break;
-  }
-
-  Solution<MlSummary> result;
-  // The final objective, and the start measured by it.
-  const double final_cost = Cost(pairs, whitening, X, Z, loss.get());
-  const double start_cost = Cost(pairs, whitening, start.X, start.Z, loss.get());
-  result.status = Status::kOk;
-  result.X = X;
-  result.Z = Z;
-  if (start_cost < final_cost) {
-    result.X = start.X;
-    result.Z = start.Z;
-    result.warnings.push_back("ml: the search ended above its start's cost; returning the start");
-  }
-  result.summary.start_cost = start_cost;
-  result.summary.final_cost = std::min(final_cost, start_cost);
-  result.summary.iterations = iterations;
-  result.summary.polish_steps = polish_steps;
-  result.summary.noise_estimated = estimated;
-  if (estimated) {
-    model = EstimateNoise(pairs, result.X, result.Z);
-    result.summary.estimated_rotation_sigma_deg = model.A.rotation_rad * kDegPerRad;
-    result.summary.estimated_translation_sigma = model.A.translation;
-    char note[200];
-    std::snprintf(note, sizeof(note),
-                  "%s: weights estimated from the residuals (%.3g deg, %.3g per axis, attributed to A)",
-                  problem.noise ? "the noise model is all zero, which gives no weights"
-                                : "no noise model given",
-                  model.A.rotation_rad * kDegPerRad, model.A.translation);
-    result.warnings.push_back(note);
-  }
-  if (options.compute_uncertainty) {
-    const StatusOr<Uncertainty> u =
-        UncertaintyFromInformation(InformationMatrix(pairs, result.X, result.Z, model));
-    if (u.ok()) {
-      result.uncertainty = u.value;
-    } else {
-      result.warnings.push_back("ml: no uncertainty: " + u.check.message);
-    }
-  }
-  return result;
+  return Refine(problem,
+                {{"given", Rigid3(ProjectToSO3(X0.rotation), X0.translation),
+                  Rigid3(ProjectToSO3(Z0.rotation), Z0.translation)}},
+                options);
 }
 
 }  // namespace axzb

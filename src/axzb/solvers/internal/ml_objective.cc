@@ -1,0 +1,311 @@
+#include "axzb/solvers/internal/ml_objective.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "axzb/core/so3.h"
+#include "axzb/model/noise.h"
+#include "axzb/model/residual.h"
+
+namespace axzb::internal {
+
+namespace {
+
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+
+// The per-axis variances of one side, as a diagonal.
+Vector6d Variances(const NoiseLevel& level) {
+  Vector6d v;
+  v.head<3>().setConstant(level.rotation_rad * level.rotation_rad);
+  v.tail<3>().setConstant(level.translation * level.translation);
+  return v;
+}
+
+Rigid3 Retract(const Rigid3& T, const Vector6d& d) {
+  return Rigid3(T.rotation * ExpSO3(d.head<3>()), T.translation + d.tail<3>());
+}
+
+// r_B = B^ (-) B: the nuisance's own residual (its noise, up to sign).
+Vector6d NuisanceResidual(const Rigid3& B_hat, const Rigid3& B) {
+  Vector6d r;
+  r.head<3>() = LogSO3(B.rotation.transpose() * B_hat.rotation);
+  r.tail<3>() = B_hat.translation - B.translation;
+  return r;
+}
+
+// One term at its current B^: whitened e' and J (S = L L^T), and s.
+struct WhitenedTerm {
+  Vector6d r;
+  Matrix6x12d G;
+  double s = 0.0;
+};
+
+// The Woodbury quantities of a term at (X, Z, B^).
+struct TermModel {
+  PairLinearization lin;
+  Matrix6d K = Matrix6d::Zero();
+  Matrix6d JrB_inverse = Matrix6d::Identity();
+  Vector6d r_B = Vector6d::Zero();
+  Vector6d e_prime = Vector6d::Zero();
+  Matrix6d S = Matrix6d::Zero();
+};
+
+TermModel ModelOf(const MlTerm& term, const Rigid3& X, const Rigid3& Z, const Rigid3& B_hat) {
+  TermModel m;
+  m.lin = LinearizePair(PosePair{term.pair.A, B_hat}, X, Z);
+  const Vector6d var_a = Variances(term.noise.A);
+  m.S = var_a.asDiagonal();
+  m.e_prime = m.lin.residual;
+  if (!term.noisy_b) return m;
+  m.r_B = NuisanceResidual(B_hat, term.pair.B);
+  m.JrB_inverse.topLeftCorner<3, 3>() = RightJacobianSO3(m.r_B.head<3>());
+  m.K = m.lin.b_jacobian * m.JrB_inverse;
+  m.e_prime = m.lin.residual - m.K * m.r_B;
+  const Matrix6d KD = m.K * Variances(term.noise.B).asDiagonal();
+  m.S.noalias() += KD.lazyProduct(m.K.transpose());
+  return m;
+}
+
+// L^-1 for S = L L^T by forward substitution (Eigen's triangular solve with
+// a matrix right-hand side takes its dynamic-size path).
+Matrix6d InverseCholeskyFactor(const Matrix6d& S) {
+  const Eigen::LLT<Matrix6d> llt(S);
+  const Matrix6d L = llt.matrixL();
+  Matrix6d W = Matrix6d::Zero();
+  for (int j = 0; j < 6; ++j) {
+    W(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < 6; ++i) {
+      double sum = 0.0;
+      for (int k = j; k < i; ++k) sum += L(i, k) * W(k, j);
+      W(i, j) = -sum / L(i, i);
+    }
+  }
+  return W;
+}
+
+// Optimizes B^ of one term for (X, Z) (header) and returns its whitened
+// linearization at the fixed point.
+WhitenedTerm SettleTerm(const MlTerm& term, const Rigid3& X, const Rigid3& Z, Rigid3* B_hat,
+                        int max_steps) {
+  WhitenedTerm w;
+  TermModel m = ModelOf(term, X, Z, *B_hat);
+  if (!term.noisy_b) {
+    // S = Sigma_A is diagonal.
+    const Vector6d inverse_sd = Variances(term.noise.A).cwiseSqrt().cwiseInverse();
+    w.r = inverse_sd.cwiseProduct(m.e_prime);
+    w.G = inverse_sd.asDiagonal() * m.lin.jacobian;
+    w.s = w.r.squaredNorm();
+    return w;
+  }
+  const Vector6d var_b = Variances(term.noise.B);
+  const Vector6d inverse_sd_b = var_b.cwiseSqrt().cwiseInverse();
+  Matrix6d W = InverseCholeskyFactor(m.S);
+  for (int iteration = 0; iteration < max_steps; ++iteration) {
+    // r_B <- -Sigma_B K^T S^-1 e', S^-1 = W^T W.
+    const Vector6d u = -var_b.cwiseProduct(m.K.transpose() * (W.transpose() * (W * m.e_prime)));
+    const Vector6d step = m.JrB_inverse * (u - m.r_B);
+    if (!step.allFinite()) break;
+    *B_hat = Retract(*B_hat, step);
+    if (step.cwiseProduct(inverse_sd_b).norm() < 1e-9) break;
+    m = ModelOf(term, X, Z, *B_hat);
+    W = InverseCholeskyFactor(m.S);
+  }
+  w.r = W * m.e_prime;
+  w.G.noalias() = W.lazyProduct(m.lin.jacobian);
+  w.s = w.r.squaredNorm();
+  return w;
+}
+
+int NumUnknowns(const MlState& state) {
+  return static_cast<int>(state.unknowns.X.size() + state.unknowns.Z.size());
+}
+
+// Profile at `state` with every term's whitened linearization.
+// max_steps Gauss-Newton steps of each B^ at most: 12 settle it; 0 gives
+// the first-order linearization at the current B^.
+double Settle(const std::vector<MlTerm>& terms, const MlRho& rho, MlState* state,
+              std::vector<WhitenedTerm>* whitened, int max_steps = 12) {
+  whitened->resize(terms.size());
+  double objective = 0.0;
+  for (size_t m = 0; m < terms.size(); ++m) {
+    const MlTerm& term = terms[m];
+    (*whitened)[m] = SettleTerm(term, state->unknowns.X[term.x], state->unknowns.Z[term.z],
+                                &state->B_hat[m], max_steps);
+    objective += rho.Value((*whitened)[m].s);
+  }
+  return 0.5 * objective;
+}
+
+// The normal equations sum w J^T S^-1 J, sum w J^T S^-1 e' in the layout of
+// MlInformation, w = rho'(s) (1 when `unit_weights`).
+void Normal(const std::vector<MlTerm>& terms, const std::vector<WhitenedTerm>& whitened,
+            const MlRho& rho, int num_x, bool unit_weights, Eigen::MatrixXd* H, Eigen::VectorXd* g) {
+  for (size_t m = 0; m < terms.size(); ++m) {
+    const WhitenedTerm& w = whitened[m];
+    const double weight = unit_weights ? 1.0 : rho.Derivative(w.s);
+    Matrix12d h;
+    h.noalias() = weight * w.G.transpose().lazyProduct(w.G);
+    const Vector12d gm = weight * (w.G.transpose() * w.r);
+    const int at[2] = {6 * terms[m].x, 6 * (num_x + terms[m].z)};
+    for (int a = 0; a < 2; ++a) {
+      g->segment<6>(at[a]) += gm.segment<6>(6 * a);
+      for (int b = 0; b < 2; ++b) H->block<6, 6>(at[a], at[b]) += h.block<6, 6>(6 * a, 6 * b);
+    }
+  }
+}
+
+MlUnknowns Step(const MlUnknowns& u, const Eigen::VectorXd& delta) {
+  MlUnknowns out = u;
+  const int num_x = static_cast<int>(u.X.size());
+  for (int k = 0; k < num_x; ++k) out.X[k] = Retract(u.X[k], delta.segment<6>(6 * k));
+  for (size_t k = 0; k < u.Z.size(); ++k) {
+    out.Z[k] = Retract(u.Z[k], delta.segment<6>(6 * (num_x + static_cast<int>(k))));
+  }
+  return out;
+}
+
+}  // namespace
+
+double MlRho::Value(double s) const {
+  const double a2 = scale * scale;
+  switch (loss) {
+    case MlLoss::kNone: return s;
+    case MlLoss::kHuber: return s <= a2 ? s : 2.0 * scale * std::sqrt(s) - a2;
+    case MlLoss::kCauchy: return a2 * std::log1p(s / a2);
+  }
+  return s;
+}
+
+double MlRho::Derivative(double s) const {
+  const double a2 = scale * scale;
+  switch (loss) {
+    case MlLoss::kNone: return 1.0;
+    case MlLoss::kHuber: return s <= a2 ? 1.0 : scale / std::sqrt(s);
+    case MlLoss::kCauchy: return 1.0 / (1.0 + s / a2);
+  }
+  return 1.0;
+}
+
+std::vector<MlTerm> TermsOf(const std::vector<PosePair>& pairs, const NoiseModel& noise) {
+  const NoiseModel floored = FloorNoise(noise, CharacteristicLength(pairs));
+  const bool noisy_b = noise.B.rotation_rad > 0.0 || noise.B.translation > 0.0;
+  std::vector<MlTerm> terms;
+  terms.reserve(pairs.size());
+  for (const PosePair& pair : pairs) terms.push_back({pair, 0, 0, floored, noisy_b});
+  return terms;
+}
+
+MlState StartState(const std::vector<MlTerm>& terms, const MlUnknowns& unknowns) {
+  MlState state;
+  state.unknowns = unknowns;
+  for (const MlTerm& term : terms) state.B_hat.push_back(term.pair.B);
+  return state;
+}
+
+double ProfileObjective(const std::vector<MlTerm>& terms, const MlRho& rho, MlState* state,
+                        std::vector<double>* s) {
+  std::vector<WhitenedTerm> whitened;
+  const double objective = Settle(terms, rho, state, &whitened);
+  if (s) {
+    s->clear();
+    for (const WhitenedTerm& w : whitened) s->push_back(w.s);
+  }
+  return objective;
+}
+
+MlMinimization MinimizeMlObjective(const std::vector<MlTerm>& terms, const MlRho& rho,
+                                   MlState start, int max_iterations) {
+  const int num_x = static_cast<int>(start.unknowns.X.size());
+  const int p = 6 * NumUnknowns(start);
+  MlMinimization out;
+  out.state = std::move(start);
+  std::vector<WhitenedTerm> whitened;
+  double objective = Settle(terms, rho, &out.state, &whitened);
+  out.start_objective = objective;
+
+  double length2 = 0.0;
+  for (const MlTerm& term : terms) {
+    length2 += term.pair.A.translation.squaredNorm() + term.pair.B.translation.squaredNorm();
+  }
+  const double length = terms.empty() || length2 == 0.0 ? 1.0 : std::sqrt(length2 / (2.0 * terms.size()));
+  double lambda = 1e-4;
+  for (;;) {
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, p);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
+    Normal(terms, whitened, rho, num_x, false, &H, &g);
+    const Eigen::LDLT<Eigen::MatrixXd> newton(H);
+    const Eigen::VectorXd newton_step = newton.solve(g);
+    out.decrement = newton_step.allFinite() ? 0.5 * std::max(0.0, g.dot(newton_step)) : INFINITY;
+    out.converged = out.decrement <= kMlDecrementTolerance * (1.0 + objective);
+    // Converged; iterate on to rounding (cheap Gauss-Newton steps) so that
+    // the answer does not depend on the start, the pair order or the unit.
+    if (out.decrement <= 1e-24 * (1.0 + objective)) break;
+    if (out.iterations >= max_iterations) break;
+    const Eigen::VectorXd diagonal = H.diagonal().cwiseMax(1e-12 * H.diagonal().maxCoeff());
+    bool accepted = false;
+    while (lambda < 1e12) {
+      Eigen::MatrixXd damped = H;
+      damped.diagonal() += lambda * diagonal;
+      const Eigen::VectorXd delta = -damped.ldlt().solve(g);
+      if (!delta.allFinite()) {
+        lambda *= 5.0;
+        continue;
+      }
+      MlState trial = out.state;
+      trial.unknowns = Step(out.state.unknowns, delta);
+      std::vector<WhitenedTerm> trial_whitened;
+      const double trial_objective = Settle(terms, rho, &trial, &trial_whitened);
+      if (std::isfinite(trial_objective) && trial_objective < objective) {
+        out.state = std::move(trial);
+        whitened = std::move(trial_whitened);
+        objective = trial_objective;
+        lambda = std::max(lambda / 3.0, 1e-10);
+        accepted = true;
+        break;
+      }
+      lambda *= 5.0;
+    }
+    if (!accepted) {
+      // No step lowers the objective: at rounding when the Newton step itself
+      // is below rounding of the parameters (exact data), else stuck.
+      double rotation = 0.0, translation = 0.0;
+      for (int k = 0; k < p / 6; ++k) {
+        rotation = std::max(rotation, newton_step.segment<3>(6 * k).norm());
+        translation = std::max(translation, newton_step.segment<3>(6 * k + 3).norm());
+      }
+      out.converged = out.converged || (rotation <= 1e-10 && translation <= 1e-10 * length);
+      break;
+    }
+    ++out.iterations;
+  }
+  out.objective = objective;
+  return out;
+}
+
+MlUnknowns GaussNewtonLanding(const std::vector<MlTerm>& terms, const MlRho& rho, MlState start) {
+  const int p = 6 * NumUnknowns(start);
+  std::vector<WhitenedTerm> whitened;
+  Settle(terms, rho, &start, &whitened, 0);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, p);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
+  Normal(terms, whitened, rho, static_cast<int>(start.unknowns.X.size()), false, &H, &g);
+  const Eigen::VectorXd delta = -H.ldlt().solve(g);
+  if (!delta.allFinite()) return start.unknowns;
+  return Step(start.unknowns, delta);
+}
+
+Eigen::MatrixXd MlInformation(const std::vector<MlTerm>& terms, const MlState& state) {
+  const int p = 6 * NumUnknowns(state);
+  MlState settled = state;
+  std::vector<WhitenedTerm> whitened;
+  Settle(terms, MlRho(), &settled, &whitened);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, p);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
+  Normal(terms, whitened, MlRho(), static_cast<int>(state.unknowns.X.size()), true, &H, &g);
+  return H;
+}
+
+}  // namespace axzb::internal
