@@ -12,8 +12,9 @@
 //    from the residuals of a fit (EstimateNoise, or the robust
 //    MedianNoiseEstimate while outliers may be present), and the result
 //    says so.
-// Estimates attribute all the noise to A, isotropic per part (rotation,
-// translation): the model `ml` then maximizes the likelihood of.
+// EstimateNoise separates the rotation noise of A from that of B where the
+// data tell them apart (below); MedianNoiseEstimate attributes all the
+// noise to A, isotropic per part (rotation, translation).
 //
 // Row balance. `kronecker` and `mpso` weight the 9 rotation rows of
 // equation (10) against its 3 translation rows. With a model, to first
@@ -40,9 +41,26 @@ bool HasNoiseScale(const NoiseModel& noise);
 // nullopt (estimate it). The only place that decides.
 std::optional<NoiseModel> GivenNoise(const Problem& problem);
 
-// Isotropic noise on A from the residuals e_i (residual.h) of the used
-// pairs (`use` empty: all) at (X, Z): per part, sqrt(sum |e|^2 / (3 k - 6)),
-// k used pairs (12 parameters fitted; at least 1 degree of freedom).
+// The noise model from the residuals e_i (residual.h) of the used pairs
+// (`use` empty: all) at (X, Z), by maximum likelihood of Gaussian e_i with
+//     S_i = a P_rot + c P_trans + b G_i G_i^T,
+// P_rot, P_trans the projections on the rotation and translation parts,
+// G_i = [R_X; R_Z R_Bi [p]x] (p = R_X^T t_X) the map of B's rotation noise
+// into e_i (residual.h): a = sr_A^2, b = sr_B^2, c = st_A^2 + st_B^2 (Fisher
+// scoring, a, b, c >= 0), each scaled by 6k / (6k - 12) for the 12 fitted
+// parameters (k used pairs). What the data can tell apart, and what they
+// cannot:
+//  - rotation noise on B moves the translation residuals through the lever
+//    arm |p| and correlates them with the rotation residuals, which rotation
+//    noise on A does not: so sr_A and sr_B are told apart through |p|; when
+//    their basis matrices are nearly proportional (|correlation| >= 0.999 of
+//    the scores), or when the standard error of sr_B^2 is above a quarter of
+//    it, all rotation noise goes to A: S_i = diag(a I, c I), estimated by the
+//    mean squared residual per axis;
+//  - isotropic translation noise on A and on B give the same S_i (R_Z R_Z^T
+//    = I): only their sum is determined, and it is attributed to A.
+// Zero parts are floored as FloorNoise does (the model stays usable on exact
+// data).
 NoiseModel EstimateNoise(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
                          const std::vector<bool>& use = {});
 
