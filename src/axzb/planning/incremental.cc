@@ -7,6 +7,7 @@
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/noise.h"
+#include "axzb/numerics/information.h"
 
 namespace axzb {
 
@@ -15,7 +16,7 @@ namespace {
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 
-// X (+) delta, Z (+) delta (the CONTRACT.md perturbation).
+// X (+) delta, Z (+) delta (the docs/formats.md perturbation).
 void Perturb(const Rigid3& X0, const Rigid3& Z0, const Vector12d& delta, Rigid3* X, Rigid3* Z) {
   *X = Rigid3(X0.rotation * ExpSO3(delta.segment<3>(0)), X0.translation + delta.segment<3>(3));
   *Z = Rigid3(Z0.rotation * ExpSO3(delta.segment<3>(6)), Z0.translation + delta.segment<3>(9));
@@ -82,6 +83,15 @@ StatusOr<IncrementalCalibration> IncrementalCalibration::FromCalibration(
   s.has_all_pairs_ = false;
   s.options_ = options;
   return s;
+}
+
+StatusOr<IncrementalCalibration> IncrementalCalibration::FromCovariance(
+    const Rigid3& X, const Rigid3& Z, const NoiseModel& noise,
+    const Eigen::Matrix<double, 12, 12>& covariance, const IncrementalOptions& options) {
+  // The inversion is symmetric: the "covariance" of C is F.
+  const InformationInverse<12> inverse = InvertInformation<12>(covariance);
+  if (inverse.singular) return Failure(Status::kInvalidInput, "covariance: singular");
+  return FromCalibration(X, Z, noise, inverse.covariance, options);
 }
 
 Check IncrementalCalibration::Add(const std::vector<PosePair>& pairs) {

@@ -52,6 +52,13 @@ class IncrementalCalibration {
   static StatusOr<IncrementalCalibration> FromCalibration(
       const Rigid3& X, const Rigid3& Z, const NoiseModel& noise,
       const Eigen::Matrix<double, 12, 12>& information, const IncrementalOptions& options = {});
+  // The same from the calibration's covariance C (uncertainty.h), its
+  // information being F = C^-1 (numerics' InvertInformation, one threshold
+  // for the library); kInvalidInput "covariance: singular" when C is not
+  // invertible.
+  static StatusOr<IncrementalCalibration> FromCovariance(
+      const Rigid3& X, const Rigid3& Z, const NoiseModel& noise,
+      const Eigen::Matrix<double, 12, 12>& covariance, const IncrementalOptions& options = {});
 
   // Adds stations (checked as calibrate checks pairs) and updates the
   // estimate (header). kInvalidInput on bad pairs; kDegenerate when the

@@ -20,8 +20,6 @@ namespace {
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 
-Check Invalid(const std::string& message) { return Check::Fail(Status::kInvalidInput, message); }
-
 Vector12d NormalizingScales(const NoiseScale& s) {
   Vector12d d;
   d << Eigen::Vector3d::Constant(s.rotation_rad), Eigen::Vector3d::Constant(s.translation),
@@ -157,64 +155,100 @@ std::optional<Eigen::Vector4d> RandomMedianBlocks(const std::vector<Matrix6x12d>
   return median;
 }
 
+// The design problem at the current (X, Z): every candidate's whitened
+// Jacobian G (WhitenPair), the information F0 of the measured pairs, the
+// normalizing scales d, and both normalized (G_n = G diag(d), F0_n = diag(d)
+// F0 diag(d)).
+struct DesignProblem {
+  std::vector<Matrix6x12d> G_raw;
+  Matrix12d F0;
+  Vector12d d;
+  std::vector<Matrix6x12d> G;
+  Matrix12d F0n;
+  double prior = 0.0;
+
+  // tr(C_n) of a set of candidates (the A criterion, on the prior).
+  double NormalizedTraceOf(const std::vector<int>& set) const {
+    Design design(F0n, prior);
+    for (int c : set) design.Add(G[c]);
+    return design.Trace();
+  }
+};
+
+DesignProblem MakeDesignProblem(const PlanInput& input, double prior) {
+  DesignProblem p;
+  p.prior = prior;
+  // The noise-free pair of every candidate at (X, Z): A = Z B X^-1.
+  std::vector<PosePair> candidate_pairs(input.candidates.size());
+  const Rigid3 flange_from_camera = input.X.Inverse();
+  for (size_t c = 0; c < input.candidates.size(); ++c) {
+    candidate_pairs[c].B = input.candidates[c];
+    candidate_pairs[c].A = input.Z * input.candidates[c] * flange_from_camera;
+  }
+  p.d = NormalizingScales(NoiseScaleOf(input.noise, CharacteristicLength(candidate_pairs)));
+  p.G_raw.resize(candidate_pairs.size());
+  p.G.resize(candidate_pairs.size());
+  for (size_t c = 0; c < candidate_pairs.size(); ++c) {
+    p.G_raw[c] = WhitenPair(candidate_pairs[c], input.X, input.Z, input.noise).jacobian;
+    p.G[c] = p.G_raw[c] * p.d.asDiagonal();
+  }
+  p.F0 = input.pairs.empty() ? Matrix12d::Zero().eval()
+                             : InformationMatrix(input.pairs, input.X, input.Z, input.noise);
+  p.F0n = p.d.asDiagonal() * p.F0 * p.d.asDiagonal();
+  return p;
+}
+
 struct Selection {
   std::vector<int> set;     // the chosen candidates
   std::vector<int> greedy;  // the greedy start
   int exchanges = 0;
 };
 
-// Greedy start, then the exchange (header), in the normalization d.
-Selection Select(const std::vector<Matrix6x12d>& G_raw, const Matrix12d& F0, const Vector12d& d,
-                 const PlanOptions& options) {
-  std::vector<Matrix6x12d> G(G_raw.size());
-  for (size_t c = 0; c < G.size(); ++c) G[c] = G_raw[c] * d.asDiagonal();
-  const Matrix12d F0n = d.asDiagonal() * F0 * d.asDiagonal();
-  const std::vector<int> greedy = Greedy(F0n, options.prior, G, options.count, options.criterion);
-  std::vector<int> chosen_set = greedy;
-  std::vector<char> chosen(G.size(), 0);
-  Design design(F0n, options.prior);
-  for (int c : chosen_set) {
-    chosen[c] = 1;
-    design.Add(G[c]);
-  }
-  // The exchange's shortlist: the chosen stations and the candidates of
-  // highest gain at the greedy design (indices into G).
+// The candidates the exchange tries (indices into G): the chosen ones and
+// the exchange_candidates of highest gain at the design; all when there are
+// not many more.
+std::vector<int> ExchangeShortlist(const Design& design, const std::vector<Matrix6x12d>& G,
+                                   const std::vector<int>& chosen_set, const PlanOptions& options) {
   std::vector<int> shortlist(G.size());
   for (size_t c = 0; c < G.size(); ++c) shortlist[c] = static_cast<int>(c);
-  if (options.exchange_passes > 0 && options.exchange_candidates > 0 &&
-      G.size() > static_cast<size_t>(options.exchange_candidates) + chosen_set.size()) {
-    std::vector<std::pair<double, int>> gains;
-    for (size_t c = 0; c < G.size(); ++c) {
-      if (!chosen[c]) gains.push_back({-design.Gain(G[c], options.criterion), static_cast<int>(c)});
-    }
-    std::nth_element(gains.begin(), gains.begin() + options.exchange_candidates, gains.end());
-    shortlist = chosen_set;
-    for (int k = 0; k < options.exchange_candidates; ++k) shortlist.push_back(gains[k].second);
+  if (options.exchange_passes == 0 || options.exchange_candidates == 0 ||
+      G.size() <= static_cast<size_t>(options.exchange_candidates) + chosen_set.size()) {
+    return shortlist;
   }
-  std::vector<Matrix6x12d> G_short;
-  for (int c : shortlist) G_short.push_back(G[c]);
-  std::vector<char> in_set(shortlist.size(), 0);
-  std::vector<int> set_local(chosen_set.size());
-  for (size_t k = 0; k < chosen_set.size(); ++k) {
-    set_local[k] = static_cast<int>(std::find(shortlist.begin(), shortlist.end(), chosen_set[k]) -
-                                    shortlist.begin());
-    in_set[set_local[k]] = 1;
+  std::vector<char> chosen(G.size(), 0);
+  for (int c : chosen_set) chosen[c] = 1;
+  std::vector<std::pair<double, int>> gains;
+  for (size_t c = 0; c < G.size(); ++c) {
+    if (!chosen[c]) gains.push_back({-design.Gain(G[c], options.criterion), static_cast<int>(c)});
   }
+  std::nth_element(gains.begin(), gains.begin() + options.exchange_candidates, gains.end());
+  shortlist = chosen_set;
+  for (int k = 0; k < options.exchange_candidates; ++k) shortlist.push_back(gains[k].second);
+  return shortlist;
+}
+
+// The Fedorov exchange over `G` (header): swaps a chosen station for a
+// better candidate while one improves the criterion, at most `passes`
+// passes. `set` (indices into G) and `design` are updated; returns the
+// number of swaps.
+int Exchange(const std::vector<Matrix6x12d>& G, int passes, PlanCriterion criterion,
+             std::vector<int>* set, Design* design) {
+  std::vector<char> in_set(G.size(), 0);
+  for (int c : *set) in_set[c] = 1;
   int exchanges = 0;
-  for (int pass = 0; pass < options.exchange_passes; ++pass) {
+  for (int pass = 0; pass < passes; ++pass) {
     bool improved = false;
-    for (size_t k = 0; k < set_local.size(); ++k) {
-      const int s = set_local[k];
-      Design without = design;
-      without.Remove(G_short[s]);
+    for (int& s : *set) {
+      Design without = *design;
+      without.Remove(G[s]);
       double gain = 0.0;
       in_set[s] = 0;
-      const int c = BestCandidate(without, G_short, in_set, options.criterion, &gain);
-      const double own_gain = without.Gain(G_short[s], options.criterion);
+      const int c = BestCandidate(without, G, in_set, criterion, &gain);
+      const double own_gain = without.Gain(G[s], criterion);
       if (c >= 0 && c != s && gain > own_gain + 1e-12 * std::max(1.0, std::abs(own_gain))) {
-        without.Add(G_short[c]);
-        design = without;
-        set_local[k] = c;
+        without.Add(G[c]);
+        *design = without;
+        s = c;
         in_set[c] = 1;
         ++exchanges;
         improved = true;
@@ -224,13 +258,147 @@ Selection Select(const std::vector<Matrix6x12d>& G_raw, const Matrix12d& F0, con
     }
     if (!improved) break;
   }
-  for (size_t k = 0; k < set_local.size(); ++k) chosen_set[k] = shortlist[set_local[k]];
+  return exchanges;
+}
 
+// Greedy start, then the exchange on its shortlist, in the normalization d.
+Selection Select(const DesignProblem& problem, const Vector12d& d, const PlanOptions& options) {
+  std::vector<Matrix6x12d> G(problem.G_raw.size());
+  for (size_t c = 0; c < G.size(); ++c) G[c] = problem.G_raw[c] * d.asDiagonal();
+  const Matrix12d F0n = d.asDiagonal() * problem.F0 * d.asDiagonal();
   Selection out;
-  out.set = chosen_set;
-  out.greedy = greedy;
-  out.exchanges = exchanges;
+  out.greedy = Greedy(F0n, options.prior, G, options.count, options.criterion);
+  Design design(F0n, options.prior);
+  for (int c : out.greedy) design.Add(G[c]);
+  const std::vector<int> shortlist = ExchangeShortlist(design, G, out.greedy, options);
+  std::vector<Matrix6x12d> G_short;
+  for (int c : shortlist) G_short.push_back(G[c]);
+  std::vector<int> set_local;  // the chosen set, as indices into the shortlist
+  for (int c : out.greedy) {
+    set_local.push_back(
+        static_cast<int>(std::find(shortlist.begin(), shortlist.end(), c) - shortlist.begin()));
+  }
+  out.exchanges = Exchange(G_short, options.exchange_passes, options.criterion, &set_local, &design);
+  for (int k : set_local) out.set.push_back(shortlist[k]);
   return out;
+}
+
+struct GuardedSelection {
+  Selection selection;
+  int rounds = 0;
+  std::optional<Eigen::Vector4d> random_median;  // block traces, when the guard ran
+};
+
+// The selection, then the guard against random sets (header): a block worse
+// than the random median gets a larger weight, i.e. a smaller normalizing
+// scale (tr(D C_n) is the A criterion of the scales d / sqrt(D)).
+GuardedSelection SelectWithGuard(const DesignProblem& problem, const PlanOptions& options) {
+  GuardedSelection out;
+  out.selection = Select(problem, problem.d, options);
+  if (options.criterion != PlanCriterion::kA || options.guard_rounds == 0) return out;
+  out.random_median =
+      RandomMedianBlocks(problem.G_raw, problem.F0, options.count, options.random_sets, options.seed);
+  if (!out.random_median) return out;
+  const Eigen::Vector4d& median = *out.random_median;
+  Eigen::Vector4d weights = Eigen::Vector4d::Ones();
+  for (int round = 0; round < options.guard_rounds; ++round) {
+    const std::optional<Eigen::Vector4d> blocks = BlockTraces(problem.G_raw, problem.F0, out.selection.set);
+    if (!blocks) break;
+    bool worse = false;
+    for (int b = 0; b < 4; ++b) {
+      if ((*blocks)(b) > median(b)) {
+        weights(b) *= 2.0 * (*blocks)(b) / median(b);
+        worse = true;
+      }
+    }
+    if (!worse) break;
+    Vector12d dw = problem.d;
+    for (int b = 0; b < 4; ++b) dw.segment<3>(3 * b) /= std::sqrt(weights(b));
+    Selection guarded = Select(problem, dw, options);
+    guarded.exchanges += out.selection.exchanges;
+    guarded.greedy = out.selection.greedy;
+    out.selection = guarded;
+    ++out.rounds;
+  }
+  return out;
+}
+
+// The set in the greedy order within it: each prefix as good as greedy can
+// make it.
+std::vector<int> GreedyOrder(const DesignProblem& problem, const std::vector<int>& set,
+                             PlanCriterion criterion) {
+  std::vector<Matrix6x12d> G_set;
+  for (int c : set) G_set.push_back(problem.G[c]);
+  std::vector<int> order;
+  for (int j : Greedy(problem.F0n, problem.prior, G_set, static_cast<int>(G_set.size()), criterion)) {
+    order.push_back(set[j]);
+  }
+  return order;
+}
+
+// Nearest neighbour from `order`'s first station (or from the last
+// measured pair) by PoseDistance, L the RMS norm of the chosen flange
+// translations.
+std::vector<int> NearestNeighbourOrder(const PlanInput& input, std::vector<int> remaining) {
+  double length = 0.0;
+  for (int c : remaining) length += input.candidates[c].translation.squaredNorm();
+  length = std::sqrt(length / static_cast<double>(remaining.size()));
+  if (!(length > 0.0)) length = 1.0;
+  std::vector<int> path;
+  Rigid3 at = input.pairs.empty() ? input.candidates[remaining.front()] : input.pairs.back().B;
+  while (!remaining.empty()) {
+    size_t best = 0;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < remaining.size(); ++j) {
+      const double dist = PoseDistance(at, input.candidates[remaining[j]], length);
+      if (dist < best_distance) {
+        best_distance = dist;
+        best = j;
+      }
+    }
+    path.push_back(remaining[best]);
+    at = input.candidates[remaining[best]];
+    remaining.erase(remaining.begin() + static_cast<long>(best));
+  }
+  return path;
+}
+
+// The stations in `order` with the expected errors of every prefix, on the
+// plain information (no prior).
+std::vector<PlannedStation> ExpectedStations(const DesignProblem& problem, const PlanInput& input,
+                                             const std::vector<int>& order) {
+  std::vector<PlannedStation> out;
+  Matrix12d F = problem.F0;
+  for (int c : order) {
+    F.noalias() += problem.G_raw[c].transpose() * problem.G_raw[c];
+    PlannedStation station;
+    station.index = c;
+    station.base_from_flange = input.candidates[c];
+    const StatusOr<Uncertainty> u = UncertaintyFromInformation(F);
+    if (u.ok()) station.expected = u.value;
+    out.push_back(station);
+  }
+  return out;
+}
+
+Check CheckPlanInput(const PlanInput& input, const PlanOptions& options) {
+  Check check = CheckRigid(input.X, "X");
+  if (check.ok()) check = CheckRigid(input.Z, "Z");
+  if (check.ok()) check = CheckNoise(input.noise);
+  if (check.ok() && !HasNoiseScale(input.noise)) {
+    check = Failure(Status::kInvalidInput,
+                    "noise: the planner needs a noise model with at least one level above zero");
+  }
+  if (check.ok() && !input.pairs.empty()) check = CheckPairs(input.pairs, 1);
+  for (size_t i = 0; check.ok() && i < input.candidates.size(); ++i) {
+    check = CheckRigid(input.candidates[i], "candidates[" + std::to_string(i) + "]");
+  }
+  if (check.ok() && input.candidates.size() < static_cast<size_t>(options.count)) {
+    check = Failure(Status::kInvalidInput, "candidates: " + std::to_string(input.candidates.size()) +
+                                               " candidates for " + std::to_string(options.count) +
+                                               " stations");
+  }
+  return check;
 }
 
 }  // namespace
@@ -258,6 +426,10 @@ bool PlanOptions::IsValid(std::string* error) const {
     *error = "plan options: prior must be in (0, 1e-2]";
     return false;
   }
+  if (guard_rounds < 0 || random_sets < 1) {
+    *error = "plan options: guard_rounds must be >= 0 and random_sets >= 1";
+    return false;
+  }
   return true;
 }
 
@@ -277,143 +449,26 @@ double NormalizedTrace(const Eigen::Matrix<double, 12, 12>& covariance, const No
 }
 
 StatusOr<Plan> PlanStations(const PlanInput& input, const PlanOptions& options) {
-  Plan out;
   std::string error;
-  if (!options.IsValid(&error)) {
-    return Check::Fail(Status::kInvalidOptions, error);
-  }
-  Check check = CheckRigid(input.X, "X");
-  if (check.ok()) check = CheckRigid(input.Z, "Z");
-  if (check.ok()) check = CheckNoise(input.noise);
-  if (check.ok() && !HasNoiseScale(input.noise)) {
-    check = Invalid("noise: the planner needs a noise model with at least one level above zero");
-  }
-  if (check.ok() && !input.pairs.empty()) check = CheckPairs(input.pairs, 1);
-  for (size_t i = 0; check.ok() && i < input.candidates.size(); ++i) {
-    check = CheckRigid(input.candidates[i], "candidates[" + std::to_string(i) + "]");
-  }
-  if (check.ok() && input.candidates.size() < static_cast<size_t>(options.count)) {
-    check = Invalid("candidates: " + std::to_string(input.candidates.size()) +
-                    " candidates for " + std::to_string(options.count) + " stations");
-  }
-  if (!check.ok()) {
-    return check;
-  }
+  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
+  if (const Check check = CheckPlanInput(input, options); !check.ok()) return check;
 
-  // The noise-free pair of every candidate at (X, Z), its whitened Jacobian
-  // normalized: G_n = G diag(d).
-  std::vector<PosePair> candidate_pairs(input.candidates.size());
-  const Rigid3 flange_from_camera = input.X.Inverse();
-  for (size_t c = 0; c < input.candidates.size(); ++c) {
-    candidate_pairs[c].B = input.candidates[c];
-    candidate_pairs[c].A = input.Z * input.candidates[c] * flange_from_camera;
-  }
-  const NoiseScale scale = NoiseScaleOf(input.noise, CharacteristicLength(candidate_pairs));
-  const Vector12d d = NormalizingScales(scale);
-  std::vector<Matrix6x12d> G_raw(input.candidates.size());
-  for (size_t c = 0; c < G_raw.size(); ++c) {
-    G_raw[c] = WhitenPair(candidate_pairs[c], input.X, input.Z, input.noise).jacobian;
-  }
-  const Matrix12d F0 = input.pairs.empty()
-                           ? Matrix12d::Zero().eval()
-                           : InformationMatrix(input.pairs, input.X, input.Z, input.noise);
-  const Matrix12d F0n = d.asDiagonal() * F0 * d.asDiagonal();
-  std::vector<Matrix6x12d> G(G_raw.size());
-  for (size_t c = 0; c < G.size(); ++c) G[c] = G_raw[c] * d.asDiagonal();
-  const auto trace_of = [&](const std::vector<int>& set) {
-    Design design(F0n, options.prior);
-    for (int c : set) design.Add(G[c]);
-    return design.Trace();
-  };
+  const DesignProblem problem = MakeDesignProblem(input, options.prior);
+  const GuardedSelection selection = SelectWithGuard(problem, options);
+  std::vector<int> order = GreedyOrder(problem, selection.selection.set, options.criterion);
+  if (options.order_path && order.size() > 1) order = NearestNeighbourOrder(input, order);
 
-  // The selection, then the guard against random sets (header): a block
-  // worse than the random median gets a larger weight, i.e. a smaller
-  // normalizing scale (tr(D C_n) is the A criterion of the scales d / sqrt(D)).
-  Selection selection = Select(G_raw, F0, d, options);
-  const double greedy_trace = trace_of(selection.greedy);
-  int guard_rounds = 0;
-  std::optional<Eigen::Vector4d> random_median;
-  if (options.criterion == PlanCriterion::kA && options.guard_rounds > 0) {
-    random_median = RandomMedianBlocks(G_raw, F0, options.count, options.random_sets, options.seed);
-  }
-  if (random_median) {
-    Eigen::Vector4d weights = Eigen::Vector4d::Ones();
-    for (int round = 0; round < options.guard_rounds; ++round) {
-      const std::optional<Eigen::Vector4d> blocks = BlockTraces(G_raw, F0, selection.set);
-      if (!blocks) break;
-      bool worse = false;
-      for (int b = 0; b < 4; ++b) {
-        if ((*blocks)(b) > (*random_median)(b)) {
-          weights(b) *= 2.0 * (*blocks)(b) / (*random_median)(b);
-          worse = true;
-        }
-      }
-      if (!worse) break;
-      Vector12d dw = d;
-      for (int b = 0; b < 4; ++b) dw.segment<3>(3 * b) /= std::sqrt(weights(b));
-      Selection guarded = Select(G_raw, F0, dw, options);
-      guarded.exchanges += selection.exchanges;
-      guarded.greedy = selection.greedy;
-      selection = guarded;
-      ++guard_rounds;
-    }
-  }
-  std::vector<int> chosen_set = selection.set;
-  const int exchanges = selection.exchanges;
-
-  // The visiting order: greedy within the set, or nearest neighbour.
-  std::vector<int> order;
-  {
-    std::vector<Matrix6x12d> G_set;
-    for (int c : chosen_set) G_set.push_back(G[c]);
-    const std::vector<int> local =
-        Greedy(F0n, options.prior, G_set, static_cast<int>(G_set.size()), options.criterion);
-    for (int j : local) order.push_back(chosen_set[j]);
-  }
-  if (options.order_path && order.size() > 1) {
-    double length = 0.0;
-    for (int c : order) length += input.candidates[c].translation.squaredNorm();
-    length = std::sqrt(length / static_cast<double>(order.size()));
-    if (!(length > 0.0)) length = 1.0;
-    std::vector<int> remaining = order;
-    std::vector<int> path;
-    Rigid3 at = input.pairs.empty() ? input.candidates[order.front()] : input.pairs.back().B;
-    while (!remaining.empty()) {
-      size_t best = 0;
-      double best_distance = std::numeric_limits<double>::infinity();
-      for (size_t j = 0; j < remaining.size(); ++j) {
-        const double dist = PoseDistance(at, input.candidates[remaining[j]], length);
-        if (dist < best_distance) {
-          best_distance = dist;
-          best = j;
-        }
-      }
-      path.push_back(remaining[best]);
-      at = input.candidates[remaining[best]];
-      remaining.erase(remaining.begin() + static_cast<long>(best));
-    }
-    order = path;
-  }
-
-  // The expected errors of every prefix, on the plain information (no prior).
-  Matrix12d F = F0;
-  for (int c : order) {
-    F.noalias() += G_raw[c].transpose() * G_raw[c];
-    PlannedStation station;
-    station.index = c;
-    station.base_from_flange = input.candidates[c];
-    const StatusOr<Uncertainty> u = UncertaintyFromInformation(F);
-    if (u.ok()) station.expected = u.value;
-    out.stations.push_back(station);
-  }
-  out.normalized_trace = trace_of(chosen_set);
-  out.greedy_normalized_trace = greedy_trace;
-  out.exchanges = exchanges;
-  out.guard_rounds = guard_rounds;
-  if (random_median) out.random_median_rms = random_median->cwiseSqrt();
-  if (out.random_median_rms) {
-    (*out.random_median_rms)(0) *= kDegPerRad;
-    (*out.random_median_rms)(2) *= kDegPerRad;
+  Plan out;
+  out.stations = ExpectedStations(problem, input, order);
+  out.normalized_trace = problem.NormalizedTraceOf(selection.selection.set);
+  out.greedy_normalized_trace = problem.NormalizedTraceOf(selection.selection.greedy);
+  out.exchanges = selection.selection.exchanges;
+  out.guard_rounds = selection.rounds;
+  if (selection.random_median) {
+    Eigen::Vector4d rms = selection.random_median->cwiseSqrt();
+    rms(0) *= kDegPerRad;
+    rms(2) *= kDegPerRad;
+    out.random_median_rms = rms;
   }
   return out;
 }
