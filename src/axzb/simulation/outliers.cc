@@ -57,4 +57,20 @@ ContaminatedProblem AddGrossOutliers(const Problem& problem, const OutlierOption
   return out;
 }
 
+StatusOr<SimulationWithOutliers> SimulateWithOutliers(const SimulationOptions& options,
+                                                      const OutlierOptions& outliers) {
+  std::string error;
+  if (!options.IsValid(&error) || !outliers.IsValid(&error)) {
+    return Failure(Status::kInvalidOptions, error);
+  }
+  SimulationWithOutliers out;
+  out.simulation = Simulate(options);
+  if (outliers.fraction > 0.0) {
+    ContaminatedProblem contaminated = AddGrossOutliers(out.simulation.problem, outliers);
+    out.simulation.problem = std::move(contaminated.problem);
+    out.is_outlier = std::move(contaminated.is_outlier);
+  }
+  return out;
+}
+
 }  // namespace axzb

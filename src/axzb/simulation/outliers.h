@@ -1,5 +1,6 @@
-// Gross outliers for the robust path's tests and benchmarks
-// (bench/robust_benchmark.cc), one definition shared by both.
+// Gross outliers for the robust path (calibration/robust.h): one definition
+// shared by the tests, the benchmarks, `axzb simulate --outliers` and
+// axzb.simulate(outliers=...).
 #ifndef AXZB_SIMULATION_OUTLIERS_H_
 #define AXZB_SIMULATION_OUTLIERS_H_
 
@@ -8,6 +9,8 @@
 #include <vector>
 
 #include "axzb/core/problem.h"
+#include "axzb/core/status.h"
+#include "axzb/simulation/simulator.h"
 
 namespace axzb {
 
@@ -38,6 +41,17 @@ struct ContaminatedProblem {
 // A copy of `problem` with outliers per `options`, which must be IsValid
 // (aborts otherwise: a programmer error).
 ContaminatedProblem AddGrossOutliers(const Problem& problem, const OutlierOptions& options);
+
+// The paper's simulation (Simulate) with a fraction of its pairs replaced by
+// gross outliers (AddGrossOutliers; none when the fraction is 0, and then
+// is_outlier is empty). kInvalidOptions with the options' message when
+// either is not IsValid.
+struct SimulationWithOutliers {
+  Simulation simulation;         // simulation.problem holds the outliers
+  std::vector<bool> is_outlier;  // per pair, input order; empty without outliers
+};
+StatusOr<SimulationWithOutliers> SimulateWithOutliers(const SimulationOptions& options,
+                                                      const OutlierOptions& outliers);
 
 }  // namespace axzb
 
