@@ -24,6 +24,6 @@ endif()
 # The station planner against random sets and plain greedy; the drift check's
 # detection and false-alarm rates (docs/plan_check.md).
 add_executable(axzb_plan_benchmark plan_benchmark.cc)
-target_link_libraries(axzb_plan_benchmark PRIVATE axzb axzb_simulation axzb_planning)
+target_link_libraries(axzb_plan_benchmark PRIVATE axzb axzb_simulation axzb_planning axzb_candidates)
 add_executable(axzb_check_benchmark check_benchmark.cc)
-target_link_libraries(axzb_check_benchmark PRIVATE axzb axzb_simulation axzb_planning)
+target_link_libraries(axzb_check_benchmark PRIVATE axzb axzb_simulation axzb_planning axzb_candidates)

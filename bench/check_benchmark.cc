@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "axzb/candidates/candidates.h"
 #include "axzb/core/random.h"
 #include "axzb/core/so3.h"
-#include "axzb/planning/candidates.h"
 #include "axzb/planning/drift.h"
 #include "axzb/simulation/simulator.h"
 #include "axzb/solvers/ml.h"

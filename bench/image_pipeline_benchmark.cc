@@ -32,6 +32,7 @@
 #include <Eigen/Cholesky>
 
 #include "axzb/app/image_dataset_io.h"
+#include "axzb/app/image_files.h"
 #include "axzb/calibration/calibrate.h"
 #include "axzb/images/pipeline.h"
 #include "axzb/images/pnp.h"

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
 #include "axzb/calibration/calibrate.h"
 #include "axzb/calibration/solve.h"
 #include "fuzz_util.h"

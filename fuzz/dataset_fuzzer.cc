@@ -1,5 +1,5 @@
-// libFuzzer harness for the image data set readers (app/image_dataset_io.h),
-// text level, no files.
+// libFuzzer harness for the image data set readers (app/image_manifest.h,
+// app/industrial_calibration.h, app/rwhec.h), text level, no files.
 //
 // Input: byte 0 picks the reader, the rest is its text:
 //   'J' ParseImageManifestJson (the JSON manifest);
@@ -19,7 +19,9 @@
 #include <cstdint>
 #include <string>
 
-#include "axzb/app/image_dataset_io.h"
+#include "axzb/app/image_manifest.h"
+#include "axzb/app/industrial_calibration.h"
+#include "axzb/app/rwhec.h"
 #include "fuzz_util.h"
 
 namespace {

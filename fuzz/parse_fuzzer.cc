@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
 #include "axzb/core/validate.h"
 #include "fuzz_util.h"
 

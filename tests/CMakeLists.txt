@@ -8,7 +8,7 @@ list(FILTER AXZB_SUITE_TESTS EXCLUDE REGEX "cli_test\\.cc$")
 
 add_executable(axzb_tests ${AXZB_UNIT_TESTS} ${AXZB_SUITE_TESTS})
 target_include_directories(axzb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(axzb_tests PRIVATE axzb axzb_simulation axzb_images axzb_planning axzb_app GTest::gtest GTest::gmock GTest::gtest_main
+target_link_libraries(axzb_tests PRIVATE axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app GTest::gtest GTest::gmock GTest::gtest_main
   nlohmann_json::nlohmann_json)
 if(AXZB_WITH_OPENCV)
   target_link_libraries(axzb_tests PRIVATE axzb_opencv_reference)

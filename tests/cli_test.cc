@@ -15,9 +15,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
+#include "axzb/candidates/candidates.h"
 #include "axzb/core/so3.h"
-#include "axzb/planning/candidates.h"
 #include "axzb/simulation/simulator.h"
 
 namespace {

@@ -2,7 +2,8 @@
 #include <iostream>
 #include <memory>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
+#include "axzb/app/text_files.h"
 #include "axzb/calibration/calibrate.h"
 #include "axzb/calibration/named_options.h"
 #include "axzb/calibration/solve.h"
@@ -53,7 +54,7 @@ int RunCalibrate(const CalibrateArgs& args) {
 Command AddCalibrateCommand(CLI::App* parent) {
   auto args = std::make_shared<CalibrateArgs>();
   CLI::App* app = parent->add_subcommand(
-      "calibrate", "solve A_i X = Z B_i for the pairs of a JSON file (CONTRACT.md format)");
+      "calibrate", "solve A_i X = Z B_i for the pairs of a JSON file (the pose JSON of docs/formats.md)");
   app->add_option("input", args->input, "input JSON file, or - for standard input")->required();
   app->add_option("--method,-m", args->method, "one of: " + MethodNames())->capture_default_str();
   app->add_option("--output,-o", args->output, "output JSON file (default: standard output)");

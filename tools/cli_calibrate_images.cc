@@ -2,9 +2,11 @@
 #include <iostream>
 #include <memory>
 
+#include "axzb/app/image_calibration_json.h"
 #include "axzb/app/image_dataset_io.h"
+#include "axzb/app/image_files.h"
 #include "axzb/app/image_report.h"
-#include "axzb/app/json_io.h"
+#include "axzb/app/text_files.h"
 #include "axzb/images/named_options.h"
 #include "axzb/images/pipeline.h"
 #include "cli_common.h"
@@ -52,7 +54,7 @@ Command AddCalibrateImagesCommand(CLI::App* parent) {
   auto args = std::make_shared<CalibrateImagesArgs>();
   CLI::App* app = parent->add_subcommand(
       "calibrate-images",
-      "images of a calibration target and the robot's poses in, X and Z out (CONTRACT.md manifest, "
+      "images of a calibration target and the robot's poses in, X and Z out (the JSON manifest of docs/formats.md, "
       "industrial_calibration's cal_data.yaml, or a RWHEC directory)");
   app->add_option("manifest", args->manifest,
                   "the data set: a JSON manifest, a cal_data.yaml, or a RWHEC directory")
@@ -88,7 +90,7 @@ Command AddCalibrateImagesCommand(CLI::App* parent) {
   app->add_option("--magnification", args->magnification, "report: residuals drawn this many times longer")
       ->capture_default_str();
   app->footer(
-      "Setups (CONTRACT.md): eye-in-hand: A_i = target_from_camera, X = camera_from_flange,\n"
+      "Setups (docs/formats.md): eye-in-hand: A_i = target_from_camera, X = camera_from_flange,\n"
       "Z = target_from_base; eye-to-hand: A_i = camera_from_target, X = target_from_flange,\n"
       "Z = camera_from_base; B_i = base_from_flange (the robot pose) in both.");
   return {app, [args] { return RunCalibrateImages(*args); }};

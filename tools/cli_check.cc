@@ -3,8 +3,8 @@
 #include <iostream>
 #include <memory>
 
-#include "axzb/app/json_io.h"
-#include "axzb/app/plan_io.h"
+#include "axzb/app/check_json.h"
+#include "axzb/app/text_files.h"
 #include "axzb/planning/drift.h"
 #include "cli_common.h"
 
@@ -27,14 +27,17 @@ int RunCheck(const CheckArgs& args) {
   if (!data_text.ok()) return Fail(data_text.check.message);
   DriftOptions options;
   options.alpha = args.alpha;
-  const StatusOr<CheckOutcome> outcome =
-      axzb::RunCheck(calibration_text.value, args.calibration, data_text.value, args.data, options);
-  if (!outcome.ok()) return Fail(outcome.check.message);
-  for (const std::string& w : outcome.value.warnings) std::cerr << "axzb: warning: " << w << "\n";
-  std::cerr << "axzb: " << outcome.value.report.verdict << "\n";
-  const Check written = WriteTextFile(args.output, DriftReportToJson(outcome.value.report));
+  const StatusOr<CheckInput> input =
+      ParseCheckInput(calibration_text.value, args.calibration, data_text.value, args.data, options);
+  if (!input.ok()) return Fail(input.check.message);
+  for (const std::string& w : input.value.warnings) std::cerr << "axzb: warning: " << w << "\n";
+  const StatusOr<DriftReport> report =
+      CheckDrift(input.value.calibration, input.value.pairs, input.value.options);
+  if (!report.ok()) return Fail(args.data + ": " + report.check.message);
+  std::cerr << "axzb: " << report.value.verdict << "\n";
+  const Check written = WriteTextFile(args.output, DriftReportToJson(report.value));
   if (!written.ok()) return Fail(written.message);
-  return outcome.value.report.consistent ? 0 : kNoLongerHolds;
+  return report.value.consistent ? 0 : kNoLongerHolds;
 }
 
 }  // namespace

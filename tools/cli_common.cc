@@ -27,11 +27,4 @@ void AddSimulationOptions(CLI::App* app, SimulationArgs* args) {
       ->capture_default_str();
 }
 
-std::string ToSimulationOptions(const SimulationArgs& args, SimulationOptions* options) {
-  const StatusOr<SimulationOptions> named = axzb::ToSimulationOptions(args);
-  if (!named.ok()) return named.check.message;
-  *options = named.value;
-  return "";
-}
-
 }  // namespace axzb::cli

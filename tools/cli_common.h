@@ -41,12 +41,11 @@ Command AddUpdateCommand(CLI::App* parent);
 // Prints "axzb: error: <message>" on one line; returns the exit status 1.
 int Fail(const std::string& message);
 
-// The simulation options of simulate, demo (and study): robot, noise case,
-// distribution and levels, stations, seed (the library's named form).
+// The simulation options of simulate and demo: robot, noise case,
+// distribution and levels, stations, seed (the library's named form,
+// simulation/named_options.h).
 using SimulationArgs = NamedSimulationOptions;
 void AddSimulationOptions(CLI::App* app, SimulationArgs* args);
-// Fills `options`; an empty string on success, else the one-line error.
-std::string ToSimulationOptions(const SimulationArgs& args, SimulationOptions* options);
 
 }  // namespace axzb::cli
 

@@ -2,7 +2,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
+#include "axzb/app/text_files.h"
 #include "axzb/calibration/calibrate.h"
 #include "axzb/calibration/robust.h"
 #include "axzb/calibration/solve.h"
@@ -22,30 +23,22 @@ struct SimulateArgs {
 };
 
 int RunSimulate(const SimulateArgs& args) {
-  SimulationOptions options;
-  const std::string error = ToSimulationOptions(args.sim, &options);
-  if (!error.empty()) return Fail(error);
+  const StatusOr<SimulationOptions> options = ToSimulationOptions(args.sim);
+  if (!options.ok()) return Fail(options.check.message);
   double unit_scale = 1.0;
   if (args.units == "m") {
     unit_scale = 1e-3;
   } else if (args.units != "mm") {
     return Fail("unknown unit '" + args.units + "' (known: mm, m)");
   }
-  if (!(args.outliers >= 0.0 && args.outliers <= 1.0)) {
-    return Fail("--outliers must be a fraction in [0, 1]");
-  }
-  Simulation sim = Simulate(options);
-  std::vector<bool> outliers;
-  if (args.outliers > 0.0) {
-    OutlierOptions outlier_options;
-    outlier_options.fraction = args.outliers;
-    outlier_options.seed = args.outlier_seed;
-    ContaminatedProblem contaminated = AddGrossOutliers(sim.problem, outlier_options);
-    sim.problem = std::move(contaminated.problem);
-    outliers = std::move(contaminated.is_outlier);
-  }
-  const Check written = WriteTextFile(
-      args.output, SimulationToJson(sim, options, unit_scale, args.units, outliers));
+  OutlierOptions outliers;
+  outliers.fraction = args.outliers;
+  outliers.seed = args.outlier_seed;
+  const StatusOr<SimulationWithOutliers> sim = SimulateWithOutliers(options.value, outliers);
+  if (!sim.ok()) return Fail(sim.check.message);
+  const Check written =
+      WriteTextFile(args.output, SimulationToJson(sim.value.simulation, options.value, unit_scale,
+                                                  args.units, sim.value.is_outlier));
   return written.ok() ? 0 : Fail(written.message);
 }
 
@@ -65,9 +58,9 @@ void PrintTransform(const char* name, const Rigid3& t) {
 int RunDemo(const DemoArgs& args) {
   const std::optional<Method> method = StringToMethod(args.method);
   if (!method) return Fail("unknown method '" + args.method + "' (known: " + MethodNames() + ")");
-  SimulationOptions sim_options;
-  const std::string error = ToSimulationOptions(args.sim, &sim_options);
-  if (!error.empty()) return Fail(error);
+  const StatusOr<SimulationOptions> named = ToSimulationOptions(args.sim);
+  if (!named.ok()) return Fail(named.check.message);
+  const SimulationOptions& sim_options = named.value;
   const Simulation sim = Simulate(sim_options);
   CalibrateOptions options;
   options.method = *method;
@@ -113,7 +106,8 @@ Command AddSimulateCommand(CLI::App* parent) {
   app->add_option("--outliers", args->outliers,
                   "fraction of the pairs replaced by gross outliers (a wrong detection, a pose "
                   "from another station), flagged under truth.outliers; for trying --robust")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app->add_option("--outlier-seed", args->outlier_seed, "random seed of the outliers")
       ->capture_default_str();
   app->add_option("--output,-o", args->output, "output JSON file (default: standard output)");

@@ -6,7 +6,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/image_manifest.h"
+#include "axzb/app/text_files.h"
 #include "axzb/images/synthetic.h"
 #include "cli_common.h"
 
@@ -69,8 +70,9 @@ int RunSimulateImages(const SimulateImagesArgs& args) {
     const std::string path = (std::filesystem::path(args.dir) / name).string();
     if (!cv::imwrite(path, images.value[i])) return Fail("cannot write '" + path + "'");
   }
+  const ManifestTruth truth{data.X, data.Z, data.camera};
   const Check written = WriteTextFile((std::filesystem::path(args.dir) / "manifest.json").string(),
-                                      ImageDatasetToManifestJson(dataset, &data));
+                                      ImageDatasetToManifestJson(dataset, &truth));
   return written.ok() ? 0 : Fail(written.message);
 }
 

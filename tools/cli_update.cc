@@ -4,8 +4,8 @@
 #include <iostream>
 #include <memory>
 
-#include "axzb/app/json_io.h"
-#include "axzb/app/plan_io.h"
+#include "axzb/app/calibration_file.h"
+#include "axzb/app/text_files.h"
 #include "cli_common.h"
 
 namespace axzb::cli {
@@ -22,11 +22,14 @@ int RunUpdate(const UpdateArgs& args) {
   if (!calibration_text.ok()) return Fail(calibration_text.check.message);
   const StatusOr<std::string> data_text = ReadTextFile(args.data);
   if (!data_text.ok()) return Fail(data_text.check.message);
-  const StatusOr<UpdateOutcome> outcome =
-      axzb::RunUpdate(calibration_text.value, args.calibration, data_text.value, args.data);
-  if (!outcome.ok()) return Fail(outcome.check.message);
+  StatusOr<UpdateInput> input =
+      ParseUpdateInput(calibration_text.value, args.calibration, data_text.value, args.data);
+  if (!input.ok()) return Fail(input.check.message);
+  IncrementalCalibration& state = input.value.state;
+  const Check added = state.Add(input.value.pairs);
+  if (!added.ok()) return Fail(args.data + ": " + added.message);
   const Check written =
-      WriteTextFile(args.output, IncrementalToJson(outcome.value.state, outcome.value.stations_added));
+      WriteTextFile(args.output, IncrementalToJson(state, static_cast<int>(input.value.pairs.size())));
   return written.ok() ? 0 : Fail(written.message);
 }
 

@@ -7,7 +7,7 @@
 #include <optional>
 #include <sstream>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
 #include "axzb/calibration/calibrate.h"
 #include "axzb/calibration/named_options.h"
 #include "axzb/core/so3.h"

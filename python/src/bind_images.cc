@@ -1,13 +1,16 @@
 // axzb.calibrate_images: the image pipeline (images/pipeline.h) on a data
-// set read by the app layer (app/image_dataset_io.h), or on images given as
-// numpy arrays with a manifest built by python/axzb/__init__.py.
+// set read by the app layer (app/image_dataset_io.h, app/image_files.h), or
+// on images given as numpy arrays with a manifest built by
+// python/axzb/__init__.py.
 #include <filesystem>
 #include <sstream>
 
 #include <opencv2/core.hpp>
 
+#include "axzb/app/image_calibration_json.h"
 #include "axzb/app/image_dataset_io.h"
-#include "axzb/app/json_io.h"
+#include "axzb/app/image_files.h"
+#include "axzb/app/image_manifest.h"
 #include "axzb/images/named_options.h"
 #include "axzb/images/pipeline.h"
 #include "axzb/images/setup.h"

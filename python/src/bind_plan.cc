@@ -1,12 +1,17 @@
 // axzb.plan, axzb.check, axzb.update: the JSON documents of `axzb plan`,
-// `axzb check` and `axzb update` (CONTRACT.md, app/plan_io.h) given as
-// dicts or file paths, read and run by the app layer as the CLI does; the
-// results are the CLI's JSON output, parsed.
+// `axzb check` and `axzb update` (docs/formats.md) given as dicts or file
+// paths, read by the app layer's readers, run by the planning layer as the
+// CLI runs them; the results are the CLI's JSON output, parsed.
 #include <optional>
 #include <string>
 
-#include "axzb/app/json_io.h"
-#include "axzb/app/plan_io.h"
+#include "axzb/app/calibration_file.h"
+#include "axzb/app/check_json.h"
+#include "axzb/app/plan_json.h"
+#include "axzb/app/text_files.h"
+#include "axzb/candidates/named_plan_options.h"
+#include "axzb/candidates/plan_request.h"
+#include "axzb/planning/drift.h"
 #include "bindings.h"
 #include "convert.h"
 
@@ -37,42 +42,31 @@ void BindPlan(py::module_& m) {
       [](py::object input, std::optional<int> count, const std::string& criterion,
          std::optional<std::string> robot, std::optional<int> samples, std::optional<uint64_t> seed,
          int exchange_passes, bool order_path, int guard_rounds) {
+        NamedPlanOptions named;
+        named.count = count;
+        named.criterion = criterion;
+        named.robot = robot;
+        named.samples = samples;
+        named.seed = seed;
+        named.exchange_passes = exchange_passes;
+        named.order_path = order_path;
+        named.guard_rounds = guard_rounds;
         const Document doc = ReadDocument(input, "input");
-        const std::optional<PlanCriterion> parsed_criterion = StringToPlanCriterion(criterion);
-        if (!parsed_criterion) {
-          throw py::value_error("criterion: '" + criterion + "' is not a criterion (known: a, d)");
-        }
         StatusOr<PlanRequest> request = ParsePlanJson(doc.text, doc.name);
         ThrowIfFailed(request.check);
-        if (robot) {
-          const std::optional<Robot> built_in = BuiltInRobot(*robot);
-          if (!built_in) {
-            throw py::value_error("robot: '" + *robot + "' is not a built-in robot (known: puma560, ur5)");
-          }
-          request.value.robot = built_in;
-          request.value.candidates.clear();
-        }
-        if (samples) request.value.samples = *samples;
-        if (seed) request.value.seed = *seed;
-        PlanOptions options;
-        options.count = count ? *count : request.value.count.value_or(10);
-        options.criterion = *parsed_criterion;
-        options.exchange_passes = exchange_passes;
-        options.order_path = order_path;
-        options.guard_rounds = guard_rounds;
-        std::string error;
-        if (!options.IsValid(&error)) throw py::value_error(error);
+        const StatusOr<NamedPlan> plan = ApplyNamedPlanOptions(named, std::move(request.value));
+        ThrowIfFailed(plan.check);
         const StatusOr<PlanOutcome> outcome = [&] {
           py::gil_scoped_release release;
-          return RunPlan(request.value, options);
+          return PlanFromRequest(plan.value.request, plan.value.options);
         }();
         if (!outcome.ok()) throw py::value_error(doc.name + ": " + outcome.check.message);
-        return JsonLoads(PlanToJson(outcome.value, options));
+        return JsonLoads(PlanToJson(outcome.value, plan.value.options));
       },
-      py::arg("input"), py::arg("count") = py::none(), py::arg("criterion") = "a",
+      py::arg("input"), py::arg("count") = py::none(), py::arg("criterion") = NamedPlanOptions().criterion,
       py::arg("robot") = py::none(), py::arg("samples") = py::none(), py::arg("seed") = py::none(),
-      py::arg("exchange_passes") = PlanOptions().exchange_passes, py::arg("order_path") = false,
-      py::arg("guard_rounds") = PlanOptions().guard_rounds);
+      py::arg("exchange_passes") = NamedPlanOptions().exchange_passes, py::arg("order_path") = false,
+      py::arg("guard_rounds") = NamedPlanOptions().guard_rounds);
 
   m.def(
       "_check",
@@ -81,13 +75,16 @@ void BindPlan(py::module_& m) {
         const Document new_data = ReadDocument(data, "data");
         DriftOptions options;
         options.alpha = alpha;
-        const StatusOr<CheckOutcome> outcome = [&] {
+        const StatusOr<CheckInput> input =
+            ParseCheckInput(cal.text, cal.name, new_data.text, new_data.name, options);
+        ThrowIfFailed(input.check);
+        const StatusOr<DriftReport> report = [&] {
           py::gil_scoped_release release;
-          return RunCheck(cal.text, cal.name, new_data.text, new_data.name, options);
+          return CheckDrift(input.value.calibration, input.value.pairs, input.value.options);
         }();
-        ThrowIfFailed(outcome.check);
-        py::dict out = JsonLoads(DriftReportToJson(outcome.value.report));
-        out["warnings"] = outcome.value.warnings;
+        if (!report.ok()) throw py::value_error(new_data.name + ": " + report.check.message);
+        py::dict out = JsonLoads(DriftReportToJson(report.value));
+        out["warnings"] = input.value.warnings;
         return out;
       },
       py::arg("calibration"), py::arg("data"), py::arg("alpha") = DriftOptions().alpha);
@@ -97,12 +94,15 @@ void BindPlan(py::module_& m) {
       [](py::object calibration, py::object data) {
         const Document cal = ReadDocument(calibration, "calibration");
         const Document new_data = ReadDocument(data, "data");
-        const StatusOr<UpdateOutcome> outcome = [&] {
+        StatusOr<UpdateInput> input = ParseUpdateInput(cal.text, cal.name, new_data.text, new_data.name);
+        ThrowIfFailed(input.check);
+        IncrementalCalibration& state = input.value.state;
+        const Check added = [&] {
           py::gil_scoped_release release;
-          return RunUpdate(cal.text, cal.name, new_data.text, new_data.name);
+          return state.Add(input.value.pairs);
         }();
-        ThrowIfFailed(outcome.check);
-        return JsonLoads(IncrementalToJson(outcome.value.state, outcome.value.stations_added));
+        if (!added.ok()) throw py::value_error(new_data.name + ": " + added.message);
+        return JsonLoads(IncrementalToJson(state, static_cast<int>(input.value.pairs.size())));
       },
       py::arg("calibration"), py::arg("data"));
 }

@@ -2,7 +2,7 @@
 // app/study.h), with the truth.
 #include <sstream>
 
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
 #include "axzb/app/named_study_options.h"
 #include "axzb/app/study.h"
 #include "axzb/simulation/named_options.h"
@@ -69,7 +69,6 @@ void BindSimulation(py::module_& m) {
       "simulate",
       [](int noise_case, int stations, uint64_t seed, const std::string& noise, double rotation_sigma_deg,
          double translation_sigma, const std::string& robot, double outliers, uint64_t outlier_seed) {
-        PySimulation out;
         NamedSimulationOptions named;
         named.noise_case = noise_case;
         named.stations = stations;
@@ -80,20 +79,15 @@ void BindSimulation(py::module_& m) {
         named.robot = robot;
         const StatusOr<SimulationOptions> options = ToSimulationOptions(named);
         ThrowIfFailed(options.check);
-        out.options = options.value;
-        std::string error;
         OutlierOptions outlier_options;
         outlier_options.fraction = outliers;
         outlier_options.seed = outlier_seed;
-        if (!outlier_options.IsValid(&error)) throw py::value_error(error);
-        py::gil_scoped_release release;
-        out.simulation = Simulate(out.options);
-        if (outliers > 0.0) {
-          ContaminatedProblem contaminated = AddGrossOutliers(out.simulation.problem, outlier_options);
-          out.simulation.problem = std::move(contaminated.problem);
-          out.outliers = std::move(contaminated.is_outlier);
-        }
-        return out;
+        StatusOr<SimulationWithOutliers> sim = [&] {
+          py::gil_scoped_release release;
+          return SimulateWithOutliers(options.value, outlier_options);
+        }();
+        ThrowIfFailed(sim.check);
+        return PySimulation{std::move(sim.value.simulation), options.value, std::move(sim.value.is_outlier)};
       },
       py::arg("case") = NamedSimulationOptions().noise_case,
       py::arg("stations") = NamedSimulationOptions().stations, py::arg("seed") = NamedSimulationOptions().seed,

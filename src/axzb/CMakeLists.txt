@@ -1,13 +1,21 @@
-# The libraries, one per group of layers (DEVELOPING.md draws them):
-#   axzb             core, numerics, model, solvers, calibration: the
-#                    calibration library (no file I/O, no processes)
-#   axzb_simulation  robot kinematics, the paper's simulator, outliers
-#   axzb_images      images in: targets, detection, camera model, refinement
-#                    on the images, the image pipeline (OpenCV)
-#   axzb_planning    the station planner, incremental calibration, the
-#                    drift check (candidates from robots and views)
-#   axzb_app         the JSON and YAML formats, files, the paper's experiment
-#                    (study)
+# The libraries, one per group of layers (DEVELOPING.md draws them), and
+# the names find_package(axzb) exports them under:
+#   axzb             axzb::axzb        core, numerics, model, solvers,
+#                                      calibration: the calibration library
+#                                      (no file I/O, no processes)
+#   axzb_planning    axzb::planning    the station planner, incremental
+#                                      calibration, the drift check (pose
+#                                      level: no OpenCV, no simulation)
+#   axzb_simulation  axzb::simulation  robot kinematics, the paper's
+#                                      simulator, outliers
+#   axzb_images      axzb::images      images in: targets, detection, camera
+#                                      model, refinement on the images, the
+#                                      image pipeline (OpenCV)
+#   axzb_candidates  axzb::candidates  candidate stations from robots and
+#                                      views, the planner run on them
+#   axzb_app         axzb::app         the JSON and YAML formats, files,
+#                                      images from disk, the paper's
+#                                      experiment (study)
 # Every .cc of a layer's folder is picked up by a glob; *_test.cc files go
 # into the test binary instead (tests/CMakeLists.txt).
 function(axzb_layer_sources out)
@@ -29,6 +37,12 @@ target_include_directories(axzb PUBLIC
 target_link_libraries(axzb PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres Threads::Threads)
 target_compile_features(axzb PUBLIC cxx_std_17)
 
+axzb_layer_sources(AXZB_PLANNING_SOURCES planning)
+add_library(axzb_planning ${AXZB_PLANNING_SOURCES})
+add_library(axzb::planning ALIAS axzb_planning)
+set_target_properties(axzb_planning PROPERTIES EXPORT_NAME planning)
+target_link_libraries(axzb_planning PUBLIC axzb)
+
 axzb_layer_sources(AXZB_SIMULATION_SOURCES simulation)
 add_library(axzb_simulation ${AXZB_SIMULATION_SOURCES})
 add_library(axzb::simulation ALIAS axzb_simulation)
@@ -42,20 +56,20 @@ set_target_properties(axzb_images PROPERTIES EXPORT_NAME images)
 target_include_directories(axzb_images PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(axzb_images PUBLIC axzb ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
 
-axzb_layer_sources(AXZB_PLANNING_SOURCES planning)
-add_library(axzb_planning ${AXZB_PLANNING_SOURCES})
-add_library(axzb::planning ALIAS axzb_planning)
-set_target_properties(axzb_planning PROPERTIES EXPORT_NAME planning)
-target_link_libraries(axzb_planning PUBLIC axzb axzb_simulation axzb_images)
+axzb_layer_sources(AXZB_CANDIDATES_SOURCES candidates)
+add_library(axzb_candidates ${AXZB_CANDIDATES_SOURCES})
+add_library(axzb::candidates ALIAS axzb_candidates)
+set_target_properties(axzb_candidates PROPERTIES EXPORT_NAME candidates)
+target_link_libraries(axzb_candidates PUBLIC axzb axzb_planning axzb_simulation axzb_images)
 
 axzb_layer_sources(AXZB_APP_SOURCES app)
 add_library(axzb_app ${AXZB_APP_SOURCES})
 add_library(axzb::app ALIAS axzb_app)
 set_target_properties(axzb_app PROPERTIES EXPORT_NAME app)
-target_link_libraries(axzb_app PUBLIC axzb axzb_simulation axzb_images axzb_planning
+target_link_libraries(axzb_app PUBLIC axzb axzb_planning axzb_simulation axzb_images axzb_candidates
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> yaml-cpp Threads::Threads)
 
-install(TARGETS axzb axzb_simulation axzb_images axzb_planning axzb_app EXPORT axzbTargets
+install(TARGETS axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app EXPORT axzbTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 

@@ -12,6 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "axzb/app/image_files.h"
+#include "axzb/app/image_manifest.h"
+#include "axzb/app/industrial_calibration.h"
+#include "axzb/app/rwhec.h"
 #include "axzb/core/so3.h"
 
 namespace axzb {

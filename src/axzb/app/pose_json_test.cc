@@ -1,8 +1,9 @@
-#include "axzb/app/json_io.h"
+#include "axzb/app/pose_json.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "axzb/app/text_files.h"
 #include "axzb/core/matrices.h"
 #include "axzb/core/so3.h"
 #include "test_util.h"

@@ -9,8 +9,8 @@
 //                camera_from_target = X inv(B) inv(Z);
 //   eye-to-hand: X = target_from_flange, Z = camera_from_base,
 //                camera_from_target = Z B inv(X).
-#ifndef AXZB_PLANNING_CANDIDATES_H_
-#define AXZB_PLANNING_CANDIDATES_H_
+#ifndef AXZB_CANDIDATES_CANDIDATES_H_
+#define AXZB_CANDIDATES_CANDIDATES_H_
 
 #include <cstdint>
 #include <limits>
@@ -93,4 +93,4 @@ std::vector<Rigid3> FlangePosesForViews(CameraSetup setup, const Target& target,
 
 }  // namespace axzb
 
-#endif  // AXZB_PLANNING_CANDIDATES_H_
+#endif  // AXZB_CANDIDATES_CANDIDATES_H_

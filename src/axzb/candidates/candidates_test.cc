@@ -1,4 +1,4 @@
-#include "axzb/planning/candidates.h"
+#include "axzb/candidates/candidates.h"
 
 #include <cmath>
 

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "axzb/app/image_dataset_io.h"
+#include "axzb/app/image_files.h"
 #include "axzb/core/so3.h"
 #include "axzb/images/synthetic.h"
 #include "axzb/model/metrics.h"

@@ -7,10 +7,10 @@
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
+#include "axzb/candidates/candidates.h"
 #include "axzb/core/random.h"
 #include "axzb/core/so3.h"
 #include "axzb/model/uncertainty.h"
-#include "axzb/planning/candidates.h"
 #include "axzb/simulation/simulator.h"
 #include "axzb/solvers/ml.h"
 
