@@ -37,3 +37,15 @@ add_test(NAME Install.PublicHeadersCompileAlone
           -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INCLUDE=${AXZB_EIGEN_INCLUDE}
           "-DOPENCV_INCLUDE=${AXZB_OPENCV_INCLUDE}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_headers_test.cmake)
+
+# The include graph against the layer table of DEVELOPING.md (its single
+# source), and that check run on a tree with planted violations, which it
+# must report.
+add_test(NAME Layers.IncludeGraph
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_test.cmake)
+add_test(NAME Layers.IncludeGraphCatchesViolations
+  COMMAND ${CMAKE_COMMAND} -DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/include_graph_test.cmake
+          -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/include_graph_fixture
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_fixture_test.cmake)
+

@@ -1,0 +1,1 @@
+// Fixture: an internal header of the lower layer.

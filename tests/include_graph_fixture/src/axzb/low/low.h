@@ -1,0 +1,1 @@
+// Fixture: a public header of the lower layer, including nothing above it.

@@ -1,0 +1,2 @@
+// Fixture: a unit test may include any layer.
+#include "axzb/high/public.h"

@@ -1,0 +1,1 @@
+// Fixture: a header in a folder the table does not list.
