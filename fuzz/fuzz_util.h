@@ -21,7 +21,7 @@ inline void Require(bool condition, const std::string& what) {
   std::abort();
 }
 
-// CONTRACT.md: a proper rigid transform, rotation orthonormal with det +1
+// docs/formats.md: a proper rigid transform, rotation orthonormal with det +1
 // to 1e-9, everything finite.
 inline bool IsProperRigid(const Rigid3& t) {
   const Eigen::Matrix3d& R = t.rotation;
@@ -30,7 +30,7 @@ inline bool IsProperRigid(const Rigid3& t) {
          std::abs(R.determinant() - 1.0) <= 1e-9;
 }
 
-// CONTRACT.md: errors are a one-line message that says what is wrong.
+// docs/formats.md: errors are a one-line message that says what is wrong.
 inline void RequireOneLineMessage(const std::string& message) {
   Require(!message.empty(), "error without a message");
   Require(message.find('\n') == std::string::npos,

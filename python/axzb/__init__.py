@@ -118,7 +118,7 @@ def calibrate_images(manifest=None, *, images=None, robot=None, target=None, set
     """Images in, calibration out (axzb calibrate-images).
 
     Either a data set:
-      manifest: a path (a JSON manifest of CONTRACT.md, industrial_calibration's
+      manifest: a path (a JSON manifest of docs/formats.md, industrial_calibration's
         cal_data.yaml, or a RWHEC directory), or the manifest as a dict (its
         image paths relative to base_dir, default the current directory);
     or the data directly:

@@ -1,4 +1,4 @@
-// The pictures of `calibrate-images --report DIR` (CONTRACT.md): what a
+// The pictures of `calibrate-images --report DIR` (docs/formats.md): what a
 // person looks at to judge an image calibration.
 //
 // Written into DIR (created if needed):

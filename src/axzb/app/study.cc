@@ -465,7 +465,7 @@ std::string StudySummaryMarkdown(const StudyResult& result,
     std::abort();  // the summary of another result: a bug
   };
 
-  std::string md = "# axzb study: the paper's experiment (SPEC.md section 5)\n\n";
+  std::string md = "# axzb study: the paper's experiment (docs/paper.md section 5)\n\n";
   std::string methods, stations, cases;
   for (Method m : o.methods) methods += std::string(methods.empty() ? "" : ", ") + MethodToString(m);
   for (int n : o.stations) stations += (stations.empty() ? "" : ", ") + std::to_string(n);

@@ -1,5 +1,5 @@
-// The paper's experiment (SPEC.md section 5) as one library call, behind
-// `axzb study` (CONTRACT.md): for every noise case, number of stations n,
+// The paper's experiment (docs/paper.md section 5) as one library call, behind
+// `axzb study` (docs/formats.md): for every noise case, number of stations n,
 // method and trial, simulate the PUMA 560 data (simulator.h), calibrate
 // (Calibrate() of calibrate.h: validate, solve, check) and compare the
 // result with the truth (TruthError of metrics.h).
@@ -22,11 +22,10 @@
 // single-thread time of one solve; it is measured while the other workers
 // run too: compare methods within one run, not across machines or loads.
 //
-// Trials. kDefaultStudyTrials = 200 resolves method differences of the size
-// the paper discusses (factors) while keeping the full study at minutes
-// (the measurement that chose it: README, "Results"); every summary.md
+// Trials. kDefaultStudyTrials = 200 per (case, n, method) resolves method
+// differences of the size the paper discusses (factors); every summary.md
 // checks its own run (the medians of the first half of the trials against
-// all, MedianStability()).
+// all, MedianStability()). How stable 200 is: docs/study/README.md.
 //
 // Failed solves (status != ok: too few pairs, degenerate data, no
 // convergence, ...) are kept as rows with their status and message; medians
@@ -40,7 +39,7 @@
 // case's true noise model gives the covariance C of an efficient unbiased
 // estimator on those stations. Per (case, n), over the trials:
 //   - rms.paper_error: the mean of ExpectedPaperError(C), the bound on the
-//     mean of the paper's metric (SPEC.md section 6: case 2, n = 10: ~0.29);
+//     mean of the paper's metric (docs/paper.md section 6: case 2, n = 10: ~0.29);
 //   - rms.rot_err_x_deg, ...: sqrt(mean tr C_block), the RMS rotation
 //     (degrees) and translation errors of X and Z of an efficient estimator;
 //   - median: the medians of the five metrics for errors (w_X, v_X, w_Z,
@@ -162,9 +161,9 @@ struct StudyStability {
 };
 StudyStability MedianStability(const StudyResult& result);
 
-// The output files. results.csv: one line per row, the CONTRACT.md columns
-// (seed_error is the paper's metric of the row's data set) then data_seed
-// and message; metrics of failed rows are empty. summary.csv: one line per
+// The output files. results.csv: one line per row, the columns of
+// docs/formats.md (seed_error is the paper's metric of the row's data set)
+// then data_seed and message; metrics of failed rows are empty. summary.csv: one line per
 // StudySummary (what the plot script reads). bound.csv: one line per
 // StudyBound (Gaussian noise only). summary.md: run parameters, the
 // stability check, per case a table of medians (the paper's metric,

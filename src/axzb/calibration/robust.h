@@ -1,5 +1,5 @@
 // Outlier-robust calibration: RANSAC over minimal sets of pairs, then the
-// chosen method on the pairs judged inliers (CONTRACT.md, `--robust`).
+// chosen method on the pairs judged inliers (docs/formats.md, `--robust`).
 //
 // An outlier is a pair that does not satisfy A_i X = Z B_i within the
 // noise: a mis-detected target, a pose recorded at the wrong moment, a frame

@@ -2,7 +2,7 @@
 //
 //     A_i X = Z B_i,        i = 1..n                    (1) of the paper
 //
-// Eye-in-hand, as in the paper (Zhang, Li, Ma, Hu; SPEC.md section 1):
+// Eye-in-hand, as in the paper (Zhang, Li, Ma, Hu; docs/paper.md section 1):
 //   A_i = world_from_camera   the camera's pose in the world (calibration
 //                             target) frame at station i: it maps camera
 //                             coordinates into world coordinates;
@@ -41,7 +41,7 @@ struct PosePair {
 
 // Standard deviation of the measurement noise of one pose, per axis:
 // the measured pose is R Exp(w), t + v with the true R, t and w, v zero-mean
-// with covariance rotation_rad^2 I and translation^2 I (CONTRACT.md).
+// with covariance rotation_rad^2 I and translation^2 I (docs/formats.md).
 // Zero means exact.
 struct NoiseLevel {
   double rotation_rad = 0.0;

@@ -5,7 +5,7 @@
 //  - Exp(w) = exp(Hat(w)) is the rotation by angle |w| about the axis w/|w|
 //    (Rodrigues' formula); Log is its inverse on angles in [0, pi].
 //  - A perturbation of a rotation is applied on the right: R (+) w = R Exp(w),
-//    as in the noise model of CONTRACT.md.
+//    as in the noise model of docs/formats.md.
 //  - Quaternions are Eigen's (w, x, y, z) with unit norm; q and -q are the
 //    same rotation.
 #ifndef AXZB_CORE_SO3_H_

@@ -37,7 +37,7 @@ Check CheckPairs(const std::vector<PosePair>& pairs, int min_pairs);
 // A noise model: finite, non-negative.
 Check CheckNoise(const NoiseModel& noise);
 
-// The observability of X and Z from the rotations (SPEC.md section 2):
+// The observability of X and Z from the rotations (docs/paper.md section 2):
 // with the relative rotations R_B0^T R_Bi (and likewise for A), the data
 // determine X and Z only if their rotation vectors span at least two
 // directions. Fails with kDegenerate, in words, when all pairs have the same

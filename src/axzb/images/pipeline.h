@@ -1,5 +1,5 @@
 // Images in, calibration out: the image pipeline behind `axzb
-// calibrate-images` (CONTRACT.md) and the Python `calibrate_images`.
+// calibrate-images` (docs/formats.md) and the Python `calibrate_images`.
 //
 // Given a data set (dataset.h: the setup, the target, optionally the
 // camera, and per station an image and the robot pose B_i =
@@ -28,7 +28,7 @@
 //     CrossValidate): each fold calibrated without its stations (the
 //     camera too, when it is calibrated from the images) predicts where the
 //     target appears in them from their robot poses alone.
-// X and Z keep the meaning of A_i X = Z B_i (setup.h, CONTRACT.md).
+// X and Z keep the meaning of A_i X = Z B_i (setup.h, docs/formats.md).
 #ifndef AXZB_IMAGES_PIPELINE_H_
 #define AXZB_IMAGES_PIPELINE_H_
 
@@ -122,7 +122,7 @@ struct ImageCalibrationResult : Outcome {  // the message names the file or stat
   int used_points = 0;
   std::vector<ImageStationReport> stations;
   // Covariance of (w_X, v_X, w_Z, v_Z) in the convention of `ml`
-  // (CONTRACT.md), and of (fx, fy, cx, cy, dist...) when the camera was
+  // (docs/formats.md), and of (fx, fy, cx, cy, dist...) when the camera was
   // refined (refine.h).
   std::optional<Uncertainty> uncertainty;
   Eigen::MatrixXd camera_covariance;

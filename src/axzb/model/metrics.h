@@ -32,7 +32,7 @@ TruthError CompareToTruth(const Rigid3& X, const Rigid3& Z,
                           const Rigid3& X_true, const Rigid3& Z_true);
 
 // The 12-vector (w_X, v_X, w_Z, v_Z) with X = X_true (+) (w_X, v_X), i.e.
-// R_X = R_X_true Exp(w_X), t_X = t_X_true + v_X (CONTRACT.md convention),
+// R_X = R_X_true Exp(w_X), t_X = t_X_true + v_X (docs/formats.md convention),
 // likewise Z. Its covariance is what Uncertainty estimates.
 Eigen::Matrix<double, 12, 1> ErrorVector(const Rigid3& X, const Rigid3& Z,
                                          const Rigid3& X_true, const Rigid3& Z_true);

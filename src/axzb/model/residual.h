@@ -1,5 +1,5 @@
 // The residual of one pair of A_i X = Z B_i in the perturbation convention
-// of the noise model (CONTRACT.md: R (+) w = R Exp(w), t (+) v = t + v),
+// of the noise model (docs/formats.md: R (+) w = R Exp(w), t (+) v = t + v),
 // its derivatives and its first-order covariance: the building blocks of
 // `ml`, the uncertainty, the robust path, the diagnostics, the planner and
 // the drift check.

@@ -1,4 +1,4 @@
-// First-order uncertainty of (X, Z) under the noise model of CONTRACT.md,
+// First-order uncertainty of (X, Z) under the noise model of docs/formats.md,
 // and the Cramer-Rao bound.
 //
 // With the residual e_i of pair i and its covariance S_i (residual.h) and
@@ -26,7 +26,7 @@ namespace axzb {
 
 
 // First-order covariance of (X, Z) in the perturbation convention of
-// CONTRACT.md: X' = (R_X Exp(w_X), t_X + v_X), likewise Z; parameters
+// docs/formats.md: X' = (R_X Exp(w_X), t_X + v_X), likewise Z; parameters
 // ordered (w_X, v_X, w_Z, v_Z), rotations in radians.
 struct Uncertainty {
   Eigen::Matrix<double, 12, 12> covariance =

@@ -1,4 +1,4 @@
-// Least-squares translations given the rotations: equation (4) of SPEC.md,
+// Least-squares translations given the rotations: equation (4) of docs/paper.md,
 //     R_Ai t_X + t_Ai = R_Z t_Bi + t_Z,
 // solved for (t_X, t_Z) given R_Z by minimizing
 //     sum_i || R_Ai t_X - t_Z - (R_Z t_Bi - t_Ai) ||^2

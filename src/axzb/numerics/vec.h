@@ -1,4 +1,4 @@
-// Row-major vectorization of 3 x 3 blocks (SPEC.md section 2), the layout
+// Row-major vectorization of 3 x 3 blocks (docs/paper.md section 2), the layout
 // of every Kronecker-product system of the library:
 //     vec(M) = [m11, m12, m13, m21, m22, m23, m31, m32, m33]^T,
 //     vec(A B C) = (A (x) C^T) vec(B).

@@ -1,7 +1,7 @@
 // The drift check: do new stations still agree with a calibration?
 //
 // Given the calibration's estimate (X^, Z^), its noise model and its
-// covariance C (12 x 12, CONTRACT.md order), and m new pairs, the residual of
+// covariance C (12 x 12, docs/formats.md order), and m new pairs, the residual of
 // new pair i (residual.h) is to first order
 //     e_i = J_i (delta - eps) + n_i,    n_i ~ N(0, S_i),   eps ~ N(0, C),
 // delta the change of (X, Z) since the calibration and eps the calibration's
@@ -23,7 +23,7 @@
 // tested at alpha / 2 (Bonferroni over the two), so that an unchanged
 // calibration is flagged with probability at most alpha. The estimated
 // change is reported as rotation |w| (degrees) and translation |v|, in the
-// CONTRACT.md perturbation (X' = R_X Exp(w), t_X + v). When the new
+// docs/formats.md perturbation (X' = R_X Exp(w), t_X + v). When the new
 // stations do not determine all 12 parameters (F singular: too few or
 // too similar stations) the overall test falls back to the joint
 // chi-square of every residual under the full covariance (6 m degrees of

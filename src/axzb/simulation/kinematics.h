@@ -35,7 +35,7 @@ struct Robot {
 // q.size() must equal robot.joints.size().
 Rigid3 ForwardKinematics(const Robot& robot, const Eigen::VectorXd& q);
 
-// The PUMA 560 of the paper's Table 1 (SPEC.md section 5) with its joint
+// The PUMA 560 of the paper's Table 1 (docs/paper.md section 5) with its joint
 // limits in degrees: [-160,160], [-45,225], [-225,45], [-110,170],
 // [-100,100], [-266,266].
 Robot Puma560();

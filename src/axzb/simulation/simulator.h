@@ -1,4 +1,4 @@
-// The paper's simulation (SPEC.md section 5), shared by the tests, the
+// The paper's simulation (docs/paper.md section 5), shared by the tests, the
 // benchmarks, the study and the CLI.
 //
 // For station i: a joint vector q_i uniform within the robot's joint limits,
@@ -6,7 +6,7 @@
 // A_i = world_from_camera = Z B_i X^-1 (so A_i X = Z B_i holds exactly);
 // then noise on A_i and/or B_i per the noise case. A noisy pose is
 // (R Exp(w), t + v), w and v with independent components per axis (the
-// CONTRACT.md perturbation), either uniform on (-h, h) with h = sqrt(3) sigma
+// docs/formats.md perturbation), either uniform on (-h, h) with h = sqrt(3) sigma
 // (the paper's noise: sigma = 0.5 / sqrt(3) degrees and 1 / sqrt(3) mm are
 // its (-0.5, 0.5) degrees and (-1, 1) mm) or Gaussian with deviation sigma.
 //
@@ -89,7 +89,7 @@ Simulation SimulateStations(const std::vector<Rigid3>& base_from_flange,
 std::vector<Rigid3> RandomFlangePoses(int count, uint64_t seed, const Eigen::Vector3d& lo,
                                       const Eigen::Vector3d& hi, double max_angle_rad = kPi);
 
-// A noisy copy of `pose` per the CONTRACT.md perturbation.
+// A noisy copy of `pose` per the docs/formats.md perturbation.
 Rigid3 Perturb(const Rigid3& pose, const NoiseLevel& sigma,
                NoiseDistribution distribution, Rng& rng);
 

@@ -1,5 +1,5 @@
 // `dornaika`: the closed-form solution of Dornaika and Horaud (1998), the
-// paper's baseline [8a] (SPEC.md section 4).
+// paper's baseline [8a] (docs/paper.md section 4).
 //
 // Paper: F. Dornaika, R. Horaud, "Simultaneous robot-world and hand-eye
 // calibration", IEEE Trans. Robotics and Automation 14(4), 617-622, 1998.
@@ -23,7 +23,7 @@
 //     the largest singular value. They are unit quaternions, so R_X and R_Z
 //     are rotations to rounding: no SO(3) projection is needed.
 //  2. Translations by linear least squares given R_Z (equation (4) of
-//     SPEC.md; numerics/translations.h).
+//     docs/paper.md; numerics/translations.h).
 // The signs of the b_i relative to the a_i must be consistent for C to be a
 // sum of like terms; they are chosen from the data
 // (solvers/internal/quaternions.h), which the paper does not discuss. Unlike `zhuang`, nothing is divided: rotation

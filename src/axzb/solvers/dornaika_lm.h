@@ -1,5 +1,5 @@
 // `dornaika-lm`: the nonlinear solution of Dornaika and Horaud (1998),
-// the paper's baseline [8b] (SPEC.md section 4), started from `zhuang` as in
+// the paper's baseline [8b] (docs/paper.md section 4), started from `zhuang` as in
 // the paper's comparison.
 //
 // Paper: F. Dornaika, R. Horaud, "Simultaneous robot-world and hand-eye
@@ -11,7 +11,7 @@
 // Solver, automatic derivatives, dense QR),
 //     f = sum_i ||R_Ai R_X - R_Z R_Bi||_F^2
 //       + lambda sum_i ||R_Ai t_X + t_Ai - R_Z t_Bi - t_Z||^2          (D1)
-// i.e. equations (3) and (4) of SPEC.md in the Frobenius and Euclidean
+// i.e. equations (3) and (4) of docs/paper.md in the Frobenius and Euclidean
 // norms, 9 + 3 residuals a pair. The rotation constraint: the paper adds
 // penalty terms that keep R_X and R_Z orthonormal; we parametrize both
 // rotations by unit quaternions on ceres::EigenQuaternionManifold, which

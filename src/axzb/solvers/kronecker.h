@@ -1,5 +1,5 @@
 // `kronecker`: the paper's algorithm 1 (Kronecker product + total least
-// squares, SPEC.md section 2) with the improvements the paper leaves out.
+// squares, docs/paper.md section 2) with the improvements the paper leaves out.
 //
 // Solves A_i X = Z B_i (problem.h) for n >= 3 pairs whose relative rotations
 // are about at least two different axes.

@@ -1,11 +1,11 @@
 // `kronecker-paper`: the paper's algorithm 1 exactly as printed, for
-// reproducing its figure (SPEC.md section 2).
+// reproducing its figure (docs/paper.md section 2).
 //
 // Forms the 12n x 25 matrix D = [-b, C] of equation (10) (kronecker_system.h)
 // in the data's own units, takes its SVD, the right singular vector v of the
 // smallest singular value, y = v[1..24] / v[0] (11), and
 // projects the R_X and R_Z blocks of y onto SO(3) (ProjectToSO3: SVD,
-// det +1; the paper stops before this step, CONTRACT.md asks for it). The
+// det +1; the paper stops before this step, docs/formats.md asks for it). The
 // translations are y's, not re-solved.
 //
 // The SVD of the tall D is taken as that of its 25 x 25 triangular factor R

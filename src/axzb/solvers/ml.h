@@ -1,5 +1,5 @@
 // `ml`: maximum-likelihood estimate of X and Z under the noise model of
-// CONTRACT.md, with its first-order uncertainty. The default method.
+// docs/formats.md, with its first-order uncertainty. The default method.
 //
 // Model (problem.h, uncertainty.h): the measured A_i and B_i are the true
 // poses perturbed as (R Exp(w), t + v) with independent zero-mean Gaussian
@@ -32,7 +32,7 @@
 // after each round; the result says so in `warnings` and its summary.
 //
 // Uncertainty: the first-order covariance (FirstOrderCovariance) at the
-// estimate, under the given or estimated model, in the CONTRACT.md
+// estimate, under the given or estimated model, in the docs/formats.md
 // convention (w_X, v_X, w_Z, v_Z).
 //
 // Units: the model carries the length unit (translation deviations), so the

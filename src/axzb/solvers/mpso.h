@@ -1,5 +1,5 @@
 // `mpso`: the paper's algorithm 2, particle swarm optimization with mutation
-// (SPEC.md section 3), for A_i X = Z B_i (problem.h). Needs n >= 3 pairs
+// (docs/paper.md section 3), for A_i X = Z B_i (problem.h). Needs n >= 3 pairs
 // whose relative rotations are about at least two axes, and a search range
 // per parameter; no initial guess, none taken from any other method.
 //
@@ -45,7 +45,7 @@
 // r1, r2 uniform on [0, 1) per coordinate, each velocity clamped to
 // +-velocity_clamp (sigma of the paper, in half ranges); a coordinate
 // leaving [-1, 1] stops at the wall with its velocity zeroed. (13) is as
-// SPEC.md reads it; the paper prints v_j(k). Mutation (15) as SPEC.md reads
+// docs/paper.md reads it; the paper prints v_j(k). Mutation (15) as docs/paper.md reads
 // it: after each move each coordinate, with probability
 // mutation_probability, gets a Gaussian of variance 1/k (k the iteration),
 // in units of its half range (kRange; the paper's literal reading, 1/k in

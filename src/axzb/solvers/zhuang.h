@@ -1,5 +1,5 @@
 // `zhuang`: the quaternion method of Zhuang, Roth and Sudhakar (1994),
-// the paper's baseline [7] (SPEC.md section 4).
+// the paper's baseline [7] (docs/paper.md section 4).
 //
 // Paper: H. Zhuang, Z. S. Roth, R. Sudhakar, "Simultaneous robot/world and
 // tool/flange calibration by solving homogeneous transformation equations of
@@ -13,7 +13,7 @@
 //
 // Rotations, with unit quaternions (Hamilton, scalar first): a_i of R_Ai,
 // b_i of R_Bi, x of R_X, y of R_Z. R_A R_X = R_Z R_B (equation (3) of
-// SPEC.md) is a_i x = y b_i. Its scalar part gives
+// docs/paper.md) is a_i x = y b_i. Its scalar part gives
 //     x0 = (a_i . x_v + y0 b0_i - b_i . y_v) / a0_i,                    (Z1)
 // and substituted into the vector part, 3 linear equations in the 6
 // unknowns w = (x_v, y_v) / y0:
@@ -30,7 +30,7 @@
 //     a 4.6 degree error. x and y are unit quaternions, so R_X and R_Z are
 //     rotations to rounding: no SO(3) projection is needed.
 //  3. Translations by linear least squares given R_Z (equation (4) of
-//     SPEC.md; numerics/translations.h).
+//     docs/paper.md; numerics/translations.h).
 //
 // The published singularity: (Z1) and (Z2) divide by a0_i = cos(theta_i / 2),
 // so a pair whose A_i has rotation angle theta_i = pi is rejected with
