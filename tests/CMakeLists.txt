@@ -49,3 +49,10 @@ add_test(NAME Layers.IncludeGraphCatchesViolations
           -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/include_graph_fixture
           -P ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_fixture_test.cmake)
 
+# The README's library snippet (its CMakeLists.txt and sources), configured,
+# built and run against the installed package.
+add_test(NAME Install.ReadmeConsumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/readme_consumer -DCXX=${CMAKE_CXX_COMPILER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_consumer_test.cmake)
+set_tests_properties(Install.ReadmeConsumer PROPERTIES TIMEOUT 900)

@@ -4,6 +4,7 @@
 # missing from its table, it must fail naming each, and none of the allowed
 # includes (down a layer, a unit test's, a folder's own internal header).
 #   cmake -DCHECKER=include_graph_test.cmake -DFIXTURE=include_graph_fixture -P include_graph_fixture_test.cmake
+cmake_minimum_required(VERSION 3.16)
 execute_process(COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${FIXTURE} -P ${CHECKER}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(report "${out}${err}")

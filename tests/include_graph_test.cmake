@@ -11,6 +11,7 @@
 # The table: the rows after the line holding "<!-- layers -->" up to the
 # first line that is not a table row, top layer first; the folders of a row
 # are its `path/` items in backticks (relative to SOURCE_DIR).
+cmake_minimum_required(VERSION 3.16)
 if(NOT LAYERS_FILE)
   set(LAYERS_FILE ${SOURCE_DIR}/DEVELOPING.md)
 endif()
