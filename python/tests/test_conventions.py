@@ -88,7 +88,7 @@ def test_quaternions_name_their_order():
         axzb.quaternion_to_matrix([0, 0, 0, 1])  # no default order
     with pytest.raises(ValueError, match="order"):
         axzb.quaternion_to_matrix([0, 0, 0, 1], order="zyxw")
-    with pytest.raises(ValueError, match="q"):
+    with pytest.raises(ValueError, match=r"q: not a unit quaternion \(norm 2\); normalise it"):
         axzb.quaternion_to_matrix([0, 0, 0, 2], order="xyzw")
     with pytest.raises(ValueError, match="q: must be 4"):
         axzb.quaternion_to_matrix([0, 0, 1], order="xyzw")

@@ -329,7 +329,7 @@ TEST_F(DatasetIo, IndustrialCalibrationErrorsNameTheFileAndKey) {
                         {"poses/7.yaml: y: must be a finite number, got 'a'"}));
   EXPECT_TRUE(FailsWith(pose("{x: 1, y: .nan, z: 3, qx: 0, qy: 0, qz: 0, qw: 1}"), {"y: must be a finite"}));
   EXPECT_TRUE(FailsWith(pose("{x: 1, y: 2, z: 3, qx: 0, qy: 0, qz: 0, qw: 0.9}"),
-                        {"poses/7.yaml: quaternion (qx, qy, qz, qw): rotation block is not a rotation"}));
+                        {"poses/7.yaml: quaternion (qx, qy, qz, qw): not a unit quaternion (norm 0.9); normalise it"}));
   EXPECT_TRUE(FailsWith(pose("{x: 1, y: 2, z: 3, qx: 0, qy: 0, qz: 0, qw: 0}"), {"not a rotation"}));
   const auto bad_pose = [&](const std::string&) {
     return StatusOr<std::string>(std::string("{x: 1}"));

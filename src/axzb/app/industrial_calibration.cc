@@ -11,7 +11,6 @@
 #include "axzb/app/internal/yaml_fields.h"
 #include "axzb/app/text_files.h"
 #include "axzb/core/matrices.h"
-#include "axzb/core/validate.h"
 
 namespace axzb {
 namespace {
@@ -233,10 +232,7 @@ StatusOr<Rigid3> ParsePose(const std::string& text, const YamlFields& f) {
   const std::string where = f.file() + ": quaternion (qx, qy, qz, qw)";
   const StatusOr<Eigen::Matrix3d> R = QuaternionToRotation(v[6], v[3], v[4], v[5], where);
   if (!R.ok()) return internal::InvalidInput(R.check.message);
-  const Rigid3 out(R.value, Eigen::Vector3d(v[0], v[1], v[2]));
-  const Check c = CheckRigid(out, where);
-  if (!c.ok()) return internal::InvalidInput(c.message);
-  return out;
+  return Rigid3(R.value, Eigen::Vector3d(v[0], v[1], v[2]));  // x, y, z are finite (Number)
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "axzb/core/matrices.h"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -38,12 +40,22 @@ StatusOr<Problem> ProblemFromMatrices(const Matrix4dList& A, const Matrix4dList&
 
 StatusOr<Eigen::Matrix3d> QuaternionToRotation(double w, double x, double y, double z,
                                                const std::string& where) {
-  Eigen::Matrix3d scaled;
-  scaled << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),
-      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),
-      2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z;
-  const Check check = CheckRigid(Rigid3(scaled, Eigen::Vector3d::Zero()), where);
-  if (!check.ok()) return check;
+  if (!(std::isfinite(w) && std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) {
+    return Failure(Status::kInvalidInput, where + ": must be four finite numbers");
+  }
+  // |q|^2 R(q / |q|) passes CheckRigid exactly when sqrt(3) | |q|^4 - 1 | is
+  // within kRotationTolerance (its R^T R is |q|^4 I).
+  const double norm2 = w * w + x * x + y * y + z * z;
+  if (!(norm2 > 0.0)) {
+    return Failure(Status::kInvalidInput, where + ": all zero, which is not a rotation (give a unit quaternion)");
+  }
+  if (!(std::sqrt(3.0) * std::abs(norm2 * norm2 - 1.0) <= kRotationTolerance)) {
+    char norm[32];
+    std::snprintf(norm, sizeof(norm), "%.6g", std::sqrt(norm2));
+    return Failure(Status::kInvalidInput,
+                   where + ": not a unit quaternion (norm " + norm +
+                       "); normalise it (divide each component by the norm)");
+  }
   return Eigen::Matrix3d(Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix());
 }
 

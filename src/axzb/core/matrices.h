@@ -28,9 +28,11 @@ StatusOr<Problem> ProblemFromMatrices(const Matrix4dList& A, const Matrix4dList&
 
 // Quaternions, Eigen's order of components (w, x, y, z) here; the Python
 // helpers name the order the caller uses.
-// The rotation of q / |q|, when q is a rotation's quaternion to
-// kRotationTolerance: its homogeneous form |q|^2 R(q / |q|) passes
-// CheckRigid (validate.h) with the name `where`; kInvalidInput otherwise.
+// The rotation of q / |q|, when q is a unit quaternion to
+// kRotationTolerance (its homogeneous form |q|^2 R(q / |q|) would pass
+// CheckRigid, validate.h); otherwise kInvalidInput "<where>: not a unit
+// quaternion (norm 1.1); normalise it (...)", "all zero, which is not a
+// rotation", or "must be four finite numbers".
 StatusOr<Eigen::Matrix3d> QuaternionToRotation(double w, double x, double y, double z,
                                                const std::string& where);
 // The unit quaternion (w, x, y, z) of a rotation, w >= 0; R must pass

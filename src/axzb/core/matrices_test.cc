@@ -42,6 +42,13 @@ TEST(Quaternions, RoundTripAndRejectNonUnit) {
   EXPECT_NEAR(back.value(0), q.w(), 1e-14);
   EXPECT_NEAR(back.value(2), q.y(), 1e-14);
   EXPECT_FALSE(QuaternionToRotation(0, 0, 0, 2, "q").ok());
+  // A quaternion off unit norm: the message gives the norm and the fix.
+  const StatusOr<Eigen::Matrix3d> off = QuaternionToRotation(0.9, 0, 0, 0, "q");
+  ASSERT_FALSE(off.ok());
+  EXPECT_EQ(off.check.message, "q: not a unit quaternion (norm 0.9); normalise it (divide each component by the norm)");
+  // Within the rotation tolerance it is normalised silently.
+  EXPECT_TRUE(QuaternionToRotation(1.0 + 1e-5, 0, 0, 0, "q").ok());
+  EXPECT_FALSE(QuaternionToRotation(std::nan(""), 0, 0, 0, "q").ok());
   EXPECT_FALSE(RotationToQuaternion(Eigen::Vector3d(1, 1, -1).asDiagonal().toDenseMatrix(), "R").ok());
   // w >= 0 whatever the sign given.
   const StatusOr<Eigen::Matrix3d> Rm = QuaternionToRotation(-q.w(), -q.x(), -q.y(), -q.z(), "q");
