@@ -30,7 +30,7 @@ if(AXZB_BUILD_TESTS)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AXZB_CLI=$<TARGET_FILE:axzb_cli>;AXZB_SHARED_DATA_DIR=${AXZB_SHARED_DATA_DIR};PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300)
   # The documented install routes, each in a fresh venv: cmake --install,
-  # and pip over pyproject.toml (setup.py reuses this build folder).
+  # and pip over pyproject.toml (AXZB_BUILD_DIR: setup.py reuses this build, not its own build-pip).
   foreach(route cmake pip)
     set(name Python.InstallRoute)
     if(route STREQUAL "pip")
