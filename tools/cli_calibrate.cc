@@ -14,25 +14,14 @@ namespace {
 
 struct CalibrateArgs {
   std::string input;
-  std::string method = MethodToString(CalibrateOptions().method);
   std::string output = "-";
-  int repeat = 1;
-  bool invert_a = false;
-  bool invert_b = false;
-  bool robust = false;
-  MpsoOptions mpso;                   // --mpso-*
+  NamedCalibrateOptions named;        // --method, --repeat, --invert-*, --robust, --mpso-*
   std::vector<double> mpso_range_tx;  // LO,HI of every component; empty: from the data
   std::vector<double> mpso_range_tz;
 };
 
 int RunCalibrate(const CalibrateArgs& args) {
-  NamedCalibrateOptions named;
-  named.method = args.method;
-  named.repeat = args.repeat;
-  named.invert_A = args.invert_a;
-  named.invert_B = args.invert_b;
-  named.robust = args.robust;
-  named.mpso = args.mpso;
+  NamedCalibrateOptions named = args.named;
   if (!args.mpso_range_tx.empty()) named.mpso_range_tx = std::make_pair(args.mpso_range_tx[0], args.mpso_range_tx[1]);
   if (!args.mpso_range_tz.empty()) named.mpso_range_tz = std::make_pair(args.mpso_range_tz[0], args.mpso_range_tz[1]);
   const StatusOr<CalibrateOptions> options = ToCalibrateOptions(named);
@@ -56,24 +45,24 @@ Command AddCalibrateCommand(CLI::App* parent) {
   CLI::App* app = parent->add_subcommand(
       "calibrate", "solve A_i X = Z B_i for the pairs of a JSON file (the pose JSON of docs/formats.md)");
   app->add_option("input", args->input, "input JSON file, or - for standard input")->required();
-  app->add_option("--method,-m", args->method, "one of: " + MethodNames())->capture_default_str();
+  app->add_option("--method,-m", args->named.method, "one of: " + MethodNames())->capture_default_str();
   app->add_option("--output,-o", args->output, "output JSON file (default: standard output)");
-  app->add_option("--repeat", args->repeat,
+  app->add_option("--repeat", args->named.repeat,
                   "solve K times, report the median time of one solve as solve_seconds")
       ->capture_default_str();
-  app->add_flag("--invert-A", args->invert_a,
+  app->add_flag("--invert-A", args->named.invert_A,
                 "the A_i are camera_from_world (OpenCV, PnP): invert them first");
-  app->add_flag("--invert-B", args->invert_b, "the B_i are flange_from_base: invert them first");
-  app->add_flag("--robust", args->robust,
+  app->add_flag("--invert-B", args->named.invert_B, "the B_i are flange_from_base: invert them first");
+  app->add_flag("--robust", args->named.robust,
                 "tolerate outlier pairs (RANSAC over sets of 3 pairs, then the method on the "
                 "inliers); adds \"inliers\" to the output");
-  app->add_option("--mpso-seed", args->mpso.seed, "mpso: random seed; the same seed gives the same result")
+  app->add_option("--mpso-seed", args->named.mpso.seed, "mpso: random seed; the same seed gives the same result")
       ->capture_default_str();
-  app->add_option("--mpso-particles", args->mpso.swarm_size, "mpso: particles per swarm")
+  app->add_option("--mpso-particles", args->named.mpso.swarm_size, "mpso: particles per swarm")
       ->capture_default_str();
-  app->add_option("--mpso-swarms", args->mpso.num_swarms, "mpso: independent swarms")
+  app->add_option("--mpso-swarms", args->named.mpso.num_swarms, "mpso: independent swarms")
       ->capture_default_str();
-  app->add_option("--mpso-iterations", args->mpso.max_iterations, "mpso: iterations (iter_max)")
+  app->add_option("--mpso-iterations", args->named.mpso.max_iterations, "mpso: iterations (iter_max)")
       ->capture_default_str();
   app->add_option("--mpso-range-tx", args->mpso_range_tx,
                   "mpso: search range LO,HI of each component of t_X, in the input's unit "
@@ -84,10 +73,10 @@ Command AddCalibrateCommand(CLI::App* parent) {
                   "mpso: search range LO,HI of each component of t_Z (default: from the data)")
       ->expected(2)
       ->delimiter(',');
-  app->add_option("--mpso-threads", args->mpso.num_threads,
+  app->add_option("--mpso-threads", args->named.mpso.num_threads,
                   "mpso: threads, 0 = all cores (never changes the result)")
       ->capture_default_str();
-  app->add_flag("--mpso-polish,!--mpso-no-polish", args->mpso.polish,
+  app->add_flag("--mpso-polish,!--mpso-no-polish", args->named.mpso.polish,
                 "mpso: final Levenberg-Marquardt polish of each swarm's best (default: on)");
   app->footer(kConvention);
   return {app, [args] { return RunCalibrate(*args); }};

@@ -14,9 +14,11 @@
 #include "axzb/app/internal/text.h"
 
 namespace axzb {
-namespace {
 
 namespace fs = std::filesystem;
+
+namespace {
+
 using internal::Dimensions;
 using internal::InvalidInput;
 

@@ -57,11 +57,22 @@ StatusOr<std::string> ParseDictionaryYaml(const YAML::Node& finder, const YamlFi
   return *name;
 }
 
-StatusOr<Target> ParseCharucoFinder(const YAML::Node& finder, const YamlFields& f) {
+// The finder's rows and cols (both target finders have them).
+struct FinderGrid {
+  int rows = 0;
+  int cols = 0;
+};
+StatusOr<FinderGrid> ParseFinderGrid(const YAML::Node& finder, const YamlFields& f) {
   const StatusOr<long long> rows = f.Integer(finder, "rows", "target_finder", 1, kMaxGridSize);
   if (!rows.ok()) return rows.check;
   const StatusOr<long long> cols = f.Integer(finder, "cols", "target_finder", 1, kMaxGridSize);
   if (!cols.ok()) return cols.check;
+  return FinderGrid{static_cast<int>(rows.value), static_cast<int>(cols.value)};
+}
+
+StatusOr<Target> ParseCharucoFinder(const YAML::Node& finder, const YamlFields& f) {
+  const StatusOr<FinderGrid> grid = ParseFinderGrid(finder, f);
+  if (!grid.ok()) return grid.check;
   const StatusOr<double> square = f.Number(finder, "chessboard_dim", "target_finder");
   if (!square.ok()) return square.check;
   const StatusOr<double> marker = f.Number(finder, "aruco_marker_dim", "target_finder");
@@ -70,8 +81,8 @@ StatusOr<Target> ParseCharucoFinder(const YAML::Node& finder, const YamlFields& 
   if (!dictionary.ok()) return dictionary.check;
   Target t;
   t.type = TargetType::kCharuco;
-  t.squares_x = static_cast<int>(cols.value);  // CharucoBoard::create(cols, rows, ...)
-  t.squares_y = static_cast<int>(rows.value);
+  t.squares_x = grid.value.cols;  // CharucoBoard::create(cols, rows, ...)
+  t.squares_y = grid.value.rows;
   t.square = square.value;
   t.marker = marker.value;
   t.dictionary = dictionary.value;
@@ -79,10 +90,8 @@ StatusOr<Target> ParseCharucoFinder(const YAML::Node& finder, const YamlFields& 
 }
 
 StatusOr<Target> ParseCircleGridFinder(const YAML::Node& finder, const YamlFields& f) {
-  const StatusOr<long long> rows = f.Integer(finder, "rows", "target_finder", 1, kMaxGridSize);
-  if (!rows.ok()) return rows.check;
-  const StatusOr<long long> cols = f.Integer(finder, "cols", "target_finder", 1, kMaxGridSize);
-  if (!cols.ok()) return cols.check;
+  const StatusOr<FinderGrid> grid = ParseFinderGrid(finder, f);
+  if (!grid.ok()) return grid.check;
   const StatusOr<double> spacing = f.Number(finder, "spacing", "target_finder");
   if (!spacing.ok()) return spacing.check;
   const YAML::Node asymmetric = finder["asymmetric"];
@@ -95,8 +104,8 @@ StatusOr<Target> ParseCircleGridFinder(const YAML::Node& finder, const YamlField
   }
   Target t;
   t.type = TargetType::kCircleGrid;
-  t.cols = static_cast<int>(cols.value);
-  t.rows = static_cast<int>(rows.value);
+  t.cols = grid.value.cols;
+  t.rows = grid.value.rows;
   t.square = spacing.value;
   return t;
 }

@@ -15,9 +15,11 @@
 #include "axzb/core/validate.h"
 
 namespace axzb {
-namespace {
 
 namespace fs = std::filesystem;
+
+namespace {
+
 using internal::InvalidInput;
 using internal::ParseDouble;
 using internal::ParseInteger;
