@@ -1,6 +1,6 @@
 // A problem from 4x4 homogeneous matrices held in memory (the Python
 // bindings' arrays, any caller with Eigen matrices): the same checks and the
-// same messages as the JSON reader (app/json_io.h), so that a bad pair is
+// same messages as the JSON reader (app/pose_json.h), so that a bad pair is
 // reported alike whichever way it arrives.
 #ifndef AXZB_CORE_MATRICES_H_
 #define AXZB_CORE_MATRICES_H_
