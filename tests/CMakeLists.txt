@@ -27,8 +27,9 @@ add_dependencies(axzb_cli_tests axzb_cli)
 gtest_discover_tests(axzb_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The install prefix holds only public headers, and each compiles alone.
-# The images and app layers' headers use OpenCV types (cv::Mat), so OpenCV's
-# include directories join Eigen's (a list, passed with '|' for ';').
+# The image pipeline's headers and the app layer's image files use OpenCV
+# types (cv::Mat): OpenCV's include directories join Eigen's for them (a
+# list, passed with '|' for ';'), and for them only.
 get_target_property(AXZB_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 string(REPLACE ";" "|" AXZB_OPENCV_INCLUDE "${OpenCV_INCLUDE_DIRS}")
 add_test(NAME Install.PublicHeadersCompileAlone
@@ -36,6 +37,7 @@ add_test(NAME Install.PublicHeadersCompileAlone
           -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_headers_prefix
           -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INCLUDE=${AXZB_EIGEN_INCLUDE}
           "-DOPENCV_INCLUDE=${AXZB_OPENCV_INCLUDE}"
+          "-DOPENCV_HEADERS=axzb/images/|axzb/app/image_files.h|axzb/app/image_calibration_json.h|axzb/app/image_report.h"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_headers_test.cmake)
 
 # The include graph against the layer table of DEVELOPING.md (its single

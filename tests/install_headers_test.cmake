@@ -1,9 +1,13 @@
 # CTest script: installs the build tree into a fresh prefix, then checks that
 # the prefix holds only public headers (no internal/ or numerics/ folder) and
 # that every installed header compiles on its own with only the prefix,
-# Eigen and OpenCV on the include path.
+# Eigen and OpenCV on the include path; and OpenCV only for the headers
+# OPENCV_HEADERS names (prefixes of their paths, '|'-separated): every other
+# header compiles without OpenCV on the path, so that the pose-level layers
+# and the formats without images (the pose JSON, ...) never pull it in.
 #   cmake -DBUILD_DIR=... -DPREFIX=... -DCXX=... -DEIGEN_INCLUDE=... [-DOPENCV_INCLUDE=a|b]
-#         -P install_headers_test.cmake
+#         [-DOPENCV_HEADERS=axzb/images/|axzb/app/image_files.h] -P install_headers_test.cmake
+cmake_minimum_required(VERSION 3.16)
 file(REMOVE_RECURSE ${PREFIX})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX}
                 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
@@ -30,14 +34,36 @@ if(OPENCV_INCLUDE)
     list(APPEND flags -I${dir})
   endforeach()
 endif()
+set(base_flags -std=c++17 -fsyntax-only -x c++ -I${PREFIX}/include -I${EIGEN_INCLUDE})
+string(REPLACE "|" ";" opencv_headers "${OPENCV_HEADERS}")
+# The flags of one header: with OpenCV's include path only where it may use it.
+function(header_flags header out)
+  foreach(allowed IN LISTS opencv_headers)
+    string(FIND "${header}" "${allowed}" at)
+    if(at EQUAL 0)
+      set(${out} ${flags} PARENT_SCOPE)
+      return()
+    endif()
+  endforeach()
+  set(${out} ${base_flags} PARENT_SCOPE)
+endfunction()
+set(without_opencv 0)
+foreach(header ${headers})
+  header_flags(${header} header_flags_used)
+  if(NOT header_flags_used STREQUAL flags)
+    math(EXPR without_opencv "${without_opencv} + 1")
+  endif()
+endforeach()
 while(headers)
   list(POP_FRONT headers first)
   set(batch ${first})
-  set(commands COMMAND ${CXX} ${flags} ${PREFIX}/include/${first})
+  header_flags(${first} first_flags)
+  set(commands COMMAND ${CXX} ${first_flags} ${PREFIX}/include/${first})
   if(headers)
     list(POP_FRONT headers second)
     list(APPEND batch ${second})
-    list(APPEND commands COMMAND ${CXX} ${flags} ${PREFIX}/include/${second})
+    header_flags(${second} second_flags)
+    list(APPEND commands COMMAND ${CXX} ${second_flags} ${PREFIX}/include/${second})
   endif()
   execute_process(${commands} RESULTS_VARIABLE codes ERROR_VARIABLE err)
   foreach(header code IN ZIP_LISTS batch codes)
@@ -52,4 +78,4 @@ endwhile()
 if(failed)
   message(FATAL_ERROR "installed headers that do not compile on their own:\n${failed}")
 endif()
-message(STATUS "${count} installed headers, each compiles on its own")
+message(STATUS "${count} installed headers, each compiles on its own; ${without_opencv} of them without OpenCV")
