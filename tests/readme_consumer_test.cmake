@@ -6,7 +6,9 @@
 # CMAKE_PREFIX_PATH=PREFIX (find_package(axzb) and the target names the
 # README gives), builds it, and runs what it built: calibrate_poses must
 # succeed; calibrate_images, given no data set, must fail with the reader's
-# one-line message.
+# one-line message; check_drift (the pose-level planning library) must
+# succeed; and the link lines of calibrate_poses and check_drift must hold
+# no OpenCV library.
 #   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCXX=... -P readme_consumer_test.cmake
 cmake_minimum_required(VERSION 3.16)
 set(prefix ${WORK_DIR}/prefix)
@@ -49,13 +51,13 @@ while(TRUE)
   math(EXPR after "${close} + 3")
   string(SUBSTRING "${readme}" ${after} -1 readme)
 endwhile()
-foreach(required CMakeLists.txt calibrate_poses.cc calibrate_images.cc)
+foreach(required CMakeLists.txt calibrate_poses.cc calibrate_images.cc check_drift.cc)
   if(NOT required IN_LIST written)
     message(FATAL_ERROR "README.md has no block marked <!-- readme-consumer: ${required} --> (found: ${written})")
   endif()
 endforeach()
 
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${project} -B ${project}/build -DCMAKE_BUILD_TYPE=Release
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${project} -B ${project}/build -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=Release
                         -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -77,4 +79,19 @@ string(FIND "${image_err}" "no_such_manifest.json" named)
 if(rc EQUAL 0 OR named EQUAL -1)
   message(FATAL_ERROR "calibrate_images on a missing manifest: exit ${rc}, \"${image_err}\"")
 endif()
-message(STATUS "the README's snippet builds and runs against the installed package: ${out}")
+execute_process(COMMAND ${project}/build/check_drift RESULT_VARIABLE rc OUTPUT_VARIABLE drift_out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "check_drift failed (${rc}): ${drift_out} ${err}")
+endif()
+# Unix Makefiles (the default generator here) keep each link line in link.txt.
+foreach(pose_level calibrate_poses check_drift)
+  file(GLOB link_files ${project}/build/CMakeFiles/${pose_level}.dir/link.txt)
+  if(NOT link_files)
+    message(FATAL_ERROR "no link line of ${pose_level} under ${project}/build")
+  endif()
+  file(READ ${link_files} link_line)
+  if(link_line MATCHES "opencv")
+    message(FATAL_ERROR "${pose_level} links OpenCV: ${link_line}")
+  endif()
+endforeach()
+message(STATUS "the README's snippet builds and runs against the installed package: ${out}${drift_out}")
