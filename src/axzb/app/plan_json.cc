@@ -219,8 +219,7 @@ std::string PlanToJson(const PlanOutcome& outcome, const PlanOptions& options) {
   out["guard_rounds"] = outcome.plan.guard_rounds;
   if (outcome.plan.random_median_rms) {
     const Eigen::Vector4d& r = *outcome.plan.random_median_rms;
-    out["random_median"] = {{"X", {{"rotation_deg", r(0)}, {"translation", r(1)}}},
-                            {"Z", {{"rotation_deg", r(2)}, {"translation", r(3)}}}};
+    out["random_median"] = internal::ErrorLevelsToJson(r(0), r(1), r(2), r(3));
   }
   return out.dump(2) + "\n";
 }

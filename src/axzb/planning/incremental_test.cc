@@ -77,5 +77,23 @@ TEST(Incremental, FromACalibrationAndSingularInformation) {
   EXPECT_EQ(IncrementalCalibration::Start(without_noise).check.status, Status::kInvalidInput);
 }
 
+
+TEST(Incremental, FromCovarianceIsFromCalibrationOnTheInverse) {
+  const Simulation sim = Data(12, 9);
+  StatusOr<IncrementalCalibration> batch = IncrementalCalibration::Start(sim.problem);
+  ASSERT_TRUE(batch.ok()) << batch.check.message;
+  const StatusOr<Uncertainty> u = batch.value.uncertainty();
+  ASSERT_TRUE(u.ok());
+  const StatusOr<IncrementalCalibration> from = IncrementalCalibration::FromCovariance(
+      batch.value.X(), batch.value.Z(), batch.value.noise(), u.value.covariance);
+  ASSERT_TRUE(from.ok()) << from.check.message;
+  EXPECT_LT((from.value.information() - batch.value.information()).norm(),
+            1e-6 * batch.value.information().norm());
+  const StatusOr<IncrementalCalibration> singular = IncrementalCalibration::FromCovariance(
+      batch.value.X(), batch.value.Z(), batch.value.noise(), Eigen::Matrix<double, 12, 12>::Zero());
+  EXPECT_FALSE(singular.ok());
+  EXPECT_EQ(singular.check.message, "covariance: singular");
+}
+
 }  // namespace
 }  // namespace axzb

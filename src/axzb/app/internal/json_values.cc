@@ -107,9 +107,14 @@ json NoiseModelToJson(const NoiseModel& noise) {
   return {{"A", NoiseLevelToJson(noise.A)}, {"B", NoiseLevelToJson(noise.B)}};
 }
 
+json ErrorLevelsToJson(double x_rotation_deg, double x_translation, double z_rotation_deg,
+                       double z_translation) {
+  return {{"X", {{"rotation_deg", x_rotation_deg}, {"translation", x_translation}}},
+          {"Z", {{"rotation_deg", z_rotation_deg}, {"translation", z_translation}}}};
+}
+
 json UncertaintyLevelsToJson(const Uncertainty& u) {
-  return {{"X", {{"rotation_deg", u.x_rotation_deg()}, {"translation", u.x_translation()}}},
-          {"Z", {{"rotation_deg", u.z_rotation_deg()}, {"translation", u.z_translation()}}}};
+  return ErrorLevelsToJson(u.x_rotation_deg(), u.x_translation(), u.z_rotation_deg(), u.z_translation());
 }
 
 json UncertaintyToJson(const Uncertainty& u) {

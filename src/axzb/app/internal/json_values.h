@@ -38,7 +38,10 @@ nlohmann::json RigidToJson(const Rigid3& t);
 nlohmann::json Vector3ToJson(const Eigen::Vector3d& v);
 nlohmann::json NoiseLevelToJson(const NoiseLevel& level);
 nlohmann::json NoiseModelToJson(const NoiseModel& noise);
-// {"X": level, "Z": level}: the expected RMS errors (uncertainty.h).
+// {"X": {"rotation_deg", "translation"}, "Z": {...}}: RMS errors of X and Z.
+nlohmann::json ErrorLevelsToJson(double x_rotation_deg, double x_translation,
+                                 double z_rotation_deg, double z_translation);
+// The expected RMS errors of an uncertainty (uncertainty.h), as above.
 nlohmann::json UncertaintyLevelsToJson(const Uncertainty& u);
 // The levels and the 12 x 12 "covariance" (w_X, v_X, w_Z, v_Z).
 nlohmann::json UncertaintyToJson(const Uncertainty& u);
