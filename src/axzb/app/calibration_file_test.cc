@@ -6,18 +6,14 @@
 #include "axzb/app/check_json.h"
 #include "axzb/app/pose_json.h"
 #include "axzb/simulation/simulator.h"
+#include "test_util.h"
 
 namespace axzb {
 namespace {
 
 using nlohmann::json;
 
-Simulation Data(int n, uint64_t seed) {
-  SimulationOptions o;
-  o.num_stations = n;
-  o.seed = seed;
-  return Simulate(o);
-}
+Simulation Data(int n, uint64_t seed) { return testing::PaperData(n, NoiseCase::kOnBoth, seed); }
 
 // update's output is a calibration file that check and update read back.
 TEST(CalibrationFile, UpdatesOutputReadsBack) {

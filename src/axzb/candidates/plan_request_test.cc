@@ -3,15 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "axzb/simulation/simulator.h"
+#include "test_util.h"
 
 namespace axzb {
 namespace {
 
 PlanRequest PaperRequest() {
-  SimulationOptions o;
-  o.num_stations = 40;
-  o.seed = 3;
-  const Simulation sim = Simulate(o);
+  const Simulation sim = testing::PaperData(40, NoiseCase::kOnBoth, 3);
   PlanRequest request;
   request.X = sim.X_true;
   request.Z = sim.Z_true;
@@ -42,7 +40,7 @@ TEST(PlanFromRequest, SamplesARobotsJointSpaceWhenThereAreNoCandidates) {
   request.robot = Puma560();
   request.samples = 300;
   PlanOptions options;
-  options.count = 5;
+  options.count = 5;  // of the robot's samples
   const StatusOr<PlanOutcome> outcome = PlanFromRequest(request, options);
   ASSERT_TRUE(outcome.ok()) << outcome.check.message;
   EXPECT_EQ(outcome.value.candidates.size(), 300u);
