@@ -7,6 +7,7 @@
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/noise.h"
+#include "axzb/numerics/information.h"
 
 namespace axzb {
 
@@ -16,7 +17,7 @@ using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 
 // X (+) delta, Z (+) delta (the CONTRACT.md perturbation).
-void Perturb(const Rigid3& X0, const Rigid3& Z0, const Vector12d& delta, Rigid3* X, Rigid3* Z) {
+void PerturbXZ(const Rigid3& X0, const Rigid3& Z0, const Vector12d& delta, Rigid3* X, Rigid3* Z) {
   *X = Rigid3(X0.rotation * ExpSO3(delta.segment<3>(0)), X0.translation + delta.segment<3>(3));
   *Z = Rigid3(Z0.rotation * ExpSO3(delta.segment<3>(6)), Z0.translation + delta.segment<3>(9));
 }
@@ -84,6 +85,15 @@ StatusOr<IncrementalCalibration> IncrementalCalibration::FromCalibration(
   return s;
 }
 
+StatusOr<IncrementalCalibration> IncrementalCalibration::FromCovariance(
+    const Rigid3& X, const Rigid3& Z, const NoiseModel& noise,
+    const Eigen::Matrix<double, 12, 12>& covariance, const IncrementalOptions& options) {
+  // The inversion is symmetric: the "covariance" of C is F.
+  const InformationInverse<12> inverse = InvertInformation<12>(covariance);
+  if (inverse.singular) return Failure(Status::kInvalidInput, "covariance: singular");
+  return FromCalibration(X, Z, noise, inverse.covariance, options);
+}
+
 Check IncrementalCalibration::Add(const std::vector<PosePair>& pairs) {
   Check check = CheckPairs(pairs, 1);
   if (!check.ok()) return check;
@@ -106,7 +116,7 @@ Check IncrementalCalibration::Add(const std::vector<PosePair>& pairs) {
     }
     const Vector12d step = -llt.solve(g);
     delta += step;
-    Perturb(X_, Z_, delta, &X, &Z);
+    PerturbXZ(X_, Z_, delta, &X, &Z);
     ++steps_;
     if (step.dot(H * step) < options_.step_tolerance * options_.step_tolerance) break;
   }
