@@ -1,5 +1,5 @@
 # The libraries, one per group of layers (DEVELOPING.md draws them):
-#   axzb             core, numerics, model, solvers, calibration: the
+#   axzb             core, numerics, model, certify, solvers, calibration: the
 #                    calibration library (no file I/O, no processes)
 #   axzb_simulation  robot kinematics, the paper's simulator, outliers
 #   axzb_images      images in: targets, detection, camera model, refinement
@@ -20,7 +20,7 @@ function(axzb_layer_sources out)
   set(${out} ${sources} PARENT_SCOPE)
 endfunction()
 
-axzb_layer_sources(AXZB_SOURCES core numerics model solvers calibration)
+axzb_layer_sources(AXZB_SOURCES core numerics model certify solvers calibration)
 add_library(axzb ${AXZB_SOURCES})
 add_library(axzb::axzb ALIAS axzb)
 target_include_directories(axzb PUBLIC

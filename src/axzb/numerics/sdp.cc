@@ -103,6 +103,10 @@ struct Scaled {
   double c_scale = 1.0;  // C = c_scale C~
   VectorXd a_scale;      // A_i = a_scale_i A~_i, b_i = a_scale_i b~_i
   std::vector<std::vector<int>> columns;
+  // Dense constraints (more than 2n entries each on average): vec A~_i as
+  // column i of an n^2 x m matrix, so that A(V) and sum y_i A_i are products.
+  bool dense = false;
+  MatrixXd packed;
 };
 
 Scaled Scale(const SdpProblem& problem) {
@@ -127,19 +131,55 @@ Scaled Scale(const SdpProblem& problem) {
     std::sort(s.columns[i].begin(), s.columns[i].end());
     s.columns[i].erase(std::unique(s.columns[i].begin(), s.columns[i].end()), s.columns[i].end());
   }
+  const int n = static_cast<int>(problem.C.rows());
+  size_t entries = 0;
+  for (const SparseSymmetric& a : s.A) entries += a.entries.size();
+  s.dense = entries > static_cast<size_t>(m) * n * 2;
+  if (s.dense) {
+    s.packed = MatrixXd::Zero(n * n, m);
+    MatrixXd A(n, n);
+    for (int i = 0; i < m; ++i) {
+      A.setZero();
+      s.A[i].AddTo(1.0, &A);
+      s.packed.col(i) = Eigen::Map<const VectorXd>(A.data(), n * n);
+    }
+  }
   return s;
 }
 
 MatrixXd DualSlack(const Scaled& s, const VectorXd& y) {
+  if (s.dense) {
+    const VectorXd sum = s.packed * y;
+    return s.C - Eigen::Map<const MatrixXd>(sum.data(), s.C.rows(), s.C.cols());
+  }
   MatrixXd S = s.C;
   for (size_t i = 0; i < s.A.size(); ++i) s.A[i].AddTo(-y(i), &S);
   return S;
 }
 
-// M_ij = <A_i, X A_j S^-1>, symmetrized.
-MatrixXd SchurComplement(const Scaled& s, const MatrixXd& X, const MatrixXd& S_inv) {
+// Dense constraints: M_ij = <B_i, B_j> with B_i = R^T A_i L^-T, X = R R^T and
+// S = L L^T, so M is a Gram matrix formed by matrix products.
+MatrixXd DenseSchurComplement(const Scaled& s, const MatrixXd& X, const Eigen::LLT<MatrixXd>& s_llt) {
   const int m = static_cast<int>(s.A.size());
   const int n = static_cast<int>(X.rows());
+  const Eigen::LLT<MatrixXd> x_llt(X);
+  const MatrixXd Rt = x_llt.matrixU();  // R^T, X = R R^T with R = L_X
+  const MatrixXd L_inv_t =
+      s_llt.matrixU().solve(MatrixXd::Identity(n, n));  // L^-T = (L^T)^-1
+  MatrixXd B(n * n, m);
+  for (int i = 0; i < m; ++i) {
+    const Eigen::Map<const MatrixXd> A(s.packed.col(i).data(), n, n);
+    Eigen::Map<MatrixXd>(B.col(i).data(), n, n).noalias() = Rt * A * L_inv_t;
+  }
+  return B.transpose() * B;
+}
+
+// M_ij = <A_i, X A_j S^-1>, symmetrized.
+MatrixXd SchurComplement(const Scaled& s, const MatrixXd& X, const MatrixXd& S_inv,
+                         const Eigen::LLT<MatrixXd>& s_llt) {
+  const int m = static_cast<int>(s.A.size());
+  const int n = static_cast<int>(X.rows());
+  if (s.dense) return DenseSchurComplement(s, X, s_llt);
   MatrixXd M(m, m);
   for (int j = 0; j < m; ++j) {
     const std::vector<int>& cols = s.columns[j];
@@ -163,6 +203,11 @@ MatrixXd SchurComplement(const Scaled& s, const MatrixXd& X, const MatrixXd& S_i
 }
 
 VectorXd ApplyA(const Scaled& s, const MatrixXd& V) {
+  if (s.dense) {
+    // trace(A V) = sum_ab A(a, b) V(b, a) = <A, V^T>.
+    const MatrixXd Vt = V.transpose();
+    return s.packed.transpose() * Eigen::Map<const VectorXd>(Vt.data(), Vt.size());
+  }
   VectorXd out(s.A.size());
   for (size_t i = 0; i < s.A.size(); ++i) out(i) = s.A[i].Inner(V);
   return out;
@@ -228,7 +273,7 @@ SdpResult SolveSdp(const SdpProblem& problem, const SdpOptions& options) {
     if (s_llt.info() != Eigen::Success) break;
     const MatrixXd S_inv = s_llt.solve(MatrixXd::Identity(n, n));
     const double mu = Inner(X, S) / n;
-    const Eigen::LLT<MatrixXd> m_llt(SchurComplement(s, X, S_inv));
+    const Eigen::LLT<MatrixXd> m_llt(SchurComplement(s, X, S_inv, s_llt));
     if (m_llt.info() != Eigen::Success) break;
 
     const VectorXd rhs_common = s.b + ApplyA(s, X * Rd * S_inv);
@@ -239,7 +284,12 @@ SdpResult SolveSdp(const SdpProblem& problem, const SdpOptions& options) {
       if (second_order) rhs += ApplyA(s, *second_order * S_inv);
       *dy = m_llt.solve(rhs);
       *dS = Rd;
-      for (int i = 0; i < m; ++i) s.A[i].AddTo(-(*dy)(i), dS);
+      if (s.dense) {
+        const VectorXd sum = s.packed * *dy;
+        *dS -= Eigen::Map<const MatrixXd>(sum.data(), n, n);
+      } else {
+        for (int i = 0; i < m; ++i) s.A[i].AddTo(-(*dy)(i), dS);
+      }
       MatrixXd D = sigma_mu * S_inv - X - X * *dS * S_inv;
       if (second_order) D -= *second_order * S_inv;
       *dX = 0.5 * (D + D.transpose());
