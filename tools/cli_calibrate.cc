@@ -19,6 +19,7 @@ struct CalibrateArgs {
   bool invert_a = false;
   bool invert_b = false;
   bool robust = false;
+  bool certify = false;
   MpsoOptions mpso;                   // --mpso-*
   std::vector<double> mpso_range_tx;  // LO,HI of every component; empty: from the data
   std::vector<double> mpso_range_tz;
@@ -31,6 +32,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   named.invert_A = args.invert_a;
   named.invert_B = args.invert_b;
   named.robust = args.robust;
+  named.certify = args.certify;
   named.mpso = args.mpso;
   if (!args.mpso_range_tx.empty()) named.mpso_range_tx = std::make_pair(args.mpso_range_tx[0], args.mpso_range_tx[1]);
   if (!args.mpso_range_tz.empty()) named.mpso_range_tz = std::make_pair(args.mpso_range_tz[0], args.mpso_range_tz[1]);
@@ -66,6 +68,9 @@ Command AddCalibrateCommand(CLI::App* parent) {
   app->add_flag("--robust", args->robust,
                 "tolerate outlier pairs (RANSAC over sets of 3 pairs, then the method on the "
                 "inliers); adds \"inliers\" to the output");
+  app->add_flag("--certify", args->certify,
+                "certify the global optimality of the chordal cost (CONTRACT.md); adds "
+                "\"certificate\" to the output");
   app->add_option("--mpso-seed", args->mpso.seed, "mpso: random seed; the same seed gives the same result")
       ->capture_default_str();
   app->add_option("--mpso-particles", args->mpso.swarm_size, "mpso: particles per swarm")

@@ -114,6 +114,25 @@ json RotationDeterminationToJson(const RotationDetermination& r) {
 }
 
 // Infinite values (a singular information matrix) are written as null.
+// CONTRACT.md's keys, then what the certificate did.
+json CertificateToJson(const Certificate& c) {
+  const CertificateDetails& d = c.details;
+  return {{"certified", c.certified},
+          {"objective", c.objective},
+          {"lower_bound", c.lower_bound},
+          {"X", MatrixToJson(c.X.ToMatrix())},
+          {"Z", MatrixToJson(c.Z.ToMatrix())},
+          {"seconds", c.seconds},
+          {"gap", c.gap()},
+          {"source", CertificateSourceToString(d.source)},
+          {"fast_path_certified", d.fast_certified},
+          {"relaxation_solved", d.relaxation_solved},
+          {"candidate_objective", d.candidate_objective},
+          {"rotation_weight", c.rotation_weight},
+          {"translation_weight", c.translation_weight},
+          {"noise_estimated", c.noise_estimated}};
+}
+
 json DiagnosticsToJson(const Diagnostics& d) {
   json out;
   out["num_pairs"] = d.num_pairs;
@@ -266,6 +285,7 @@ std::string ReportToJson(const CalibrationReport& report, Method method) {
   out["diagnostics"] = DiagnosticsToJson(report.diagnostics);
   if (r.inliers) out["inliers"] = *r.inliers;
   if (r.uncertainty) out["uncertainty"] = UncertaintyToJson(*r.uncertainty);
+  if (report.certificate) out["certificate"] = CertificateToJson(*report.certificate);
   return out.dump(2) + "\n";
 }
 

@@ -35,7 +35,10 @@ StatusOr<std::string> ReadTextFile(const std::string& path);
 Check WriteTextFile(const std::string& path, const std::string& text);
 
 // The output format: {"method", "X", "Z", "status", "residuals", "info",
-// "warnings", "solve_seconds", and "uncertainty" when the method gives one}.
+// "warnings", "solve_seconds", "uncertainty" when the method gives one, and
+// "certificate" when one was asked for (CONTRACT.md's keys, then "gap",
+// "source", "fast_path_certified", "relaxation_solved",
+// "candidate_objective", the weights and "noise_estimated")}.
 // Must only be called for an ok() result.
 std::string ReportToJson(const CalibrationReport& report, Method method);
 

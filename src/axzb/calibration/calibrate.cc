@@ -9,6 +9,7 @@
 #include "axzb/calibration/internal/diagnostics_core.h"
 #include "axzb/calibration/internal/dispatch.h"
 #include "axzb/calibration/internal/robust_core.h"
+#include "axzb/certify/internal/core.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/metrics.h"
@@ -21,7 +22,8 @@ bool CalibrateOptions::IsValid(std::string* error) const {
     *error = "repeat must be at least 1";
     return false;
   }
-  return solver.IsValid(error) && robust_options.IsValid(error) && diagnostics.IsValid(error);
+  return solver.IsValid(error) && robust_options.IsValid(error) && diagnostics.IsValid(error) &&
+         certify_options.IsValid(error);
 }
 
 namespace {
@@ -98,6 +100,23 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
   report.diagnostics = internal::DiagnosticsCore(prepared, result.X, result.Z, diagnostics);
   result.warnings.insert(result.warnings.end(), report.diagnostics.warnings.begin(),
                          report.diagnostics.warnings.end());
+
+  if (options.certify) {
+    Problem used = prepared;
+    if (result.inliers) {
+      used.pairs.clear();
+      for (size_t i = 0; i < prepared.pairs.size(); ++i) {
+        if ((*result.inliers)[i]) used.pairs.push_back(prepared.pairs[i]);
+      }
+    }
+    const StatusOr<Certificate> certificate =
+        internal::CertifyCore(used, result.X, result.Z, options.certify_options);
+    if (!certificate.ok()) {
+      result = Failure(certificate.check);
+      return report;
+    }
+    report.certificate = certificate.value;
+  }
   return report;
 }
 

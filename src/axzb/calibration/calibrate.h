@@ -18,18 +18,25 @@
 //  7. Diagnostics (diagnostics.h) are computed for every result, on the
 //     pairs it was computed from (the inliers of a robust solve), and their
 //     warnings appended to result.warnings.
+//  8. With `certify`, the certificate of global optimality of the chordal
+//     cost (certify/certificate.h), started from the method's X and Z, on
+//     the same pairs as the diagnostics, with the problem's noise model or
+//     the noise estimated at the method's solution. A certificate that
+//     cannot be computed fails the calibration with its message.
 // With `robust`, step 4 is SolveRobust (robust.h): RANSAC over minimal sets,
 // then the method on the inliers; result.inliers flags them. It needs at
 // least kRobustMinPairs pairs.
 #ifndef AXZB_CALIBRATION_CALIBRATE_H_
 #define AXZB_CALIBRATION_CALIBRATE_H_
 
+#include <optional>
 #include <string>
 
 #include "axzb/calibration/diagnostics.h"
 #include "axzb/calibration/result.h"
 #include "axzb/calibration/robust.h"
 #include "axzb/calibration/solve.h"
+#include "axzb/certify/certificate.h"
 #include "axzb/core/problem.h"
 
 namespace axzb {
@@ -52,6 +59,9 @@ struct CalibrateOptions {
   // Thresholds of the warnings (diagnostics.h). Its `use` and `inverted_*`
   // are set by Calibrate().
   DiagnosticsOptions diagnostics;
+  // Certify the global optimality of the chordal cost (step 8).
+  bool certify = false;
+  CertifyOptions certify_options;
 
   bool IsValid(std::string* error) const;
 };
@@ -60,6 +70,8 @@ struct CalibrationReport {
   CalibrationResult result;
   double solve_seconds = 0.0;  // median over `repeat` solves
   Diagnostics diagnostics;     // when result.ok()
+  // With options.certify, when result.ok().
+  std::optional<Certificate> certificate;
 };
 
 CalibrationReport Calibrate(const Problem& problem,

@@ -16,6 +16,7 @@ StatusOr<CalibrateOptions> ToCalibrateOptions(const NamedCalibrateOptions& named
   o.invert_A = named.invert_A;
   o.invert_B = named.invert_B;
   o.repeat = named.repeat;
+  o.certify = named.certify;
   o.solver.mpso = named.mpso;
   if (named.mpso_range_tx) {
     o.solver.mpso.range_tX = MpsoBox::Cube(named.mpso_range_tx->first, named.mpso_range_tx->second);

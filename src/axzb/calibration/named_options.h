@@ -20,6 +20,8 @@ struct NamedCalibrateOptions {
   bool invert_A = false;
   bool invert_B = false;
   int repeat = 1;
+  // Certify the global optimality of the chordal cost (calibrate.h, step 8).
+  bool certify = false;
   // The mpso options (seed, particles, swarms, iterations, threads, polish,
   // ...); its ranges are set from the intervals below when given.
   MpsoOptions mpso;
