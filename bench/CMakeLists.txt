@@ -27,3 +27,7 @@ add_executable(axzb_plan_benchmark plan_benchmark.cc)
 target_link_libraries(axzb_plan_benchmark PRIVATE axzb axzb_simulation axzb_planning)
 add_executable(axzb_check_benchmark check_benchmark.cc)
 target_link_libraries(axzb_check_benchmark PRIVATE axzb axzb_simulation axzb_planning)
+# The certificate of global optimality: fast and slow path times, the
+# fraction of hard instances each certifies, ml from the certified start.
+add_executable(axzb_certify_benchmark certify_benchmark.cc)
+target_link_libraries(axzb_certify_benchmark PRIVATE axzb axzb_simulation)

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -723,3 +724,65 @@ TEST(Cli, UpdateAddsStationsLikeABatchCalibration) {
 }
 
 }  // namespace
+
+// --certify adds CONTRACT.md's "certificate": the shape, a bound below the
+// objective, a proper X and Z, certified only within the relative gap.
+TEST(Cli, CertifyAddsTheCertificate) {
+  const CliRun sim = Axzb("simulate --case 4 --stations 5 --seed 3 --noise gaussian --rotation-sigma-deg 20",
+                          "certify_sim");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const std::string input = WriteFile("certify_sim.json", sim.out);
+  EXPECT_FALSE(json::parse(Axzb("calibrate " + input, "certify_plain").out).contains("certificate"));
+  for (const char* method : {"ml", "kronecker", "shah"}) {
+    const CliRun cal = Axzb("calibrate " + input + " --certify --method " + method, std::string("certify_") + method);
+    ASSERT_EQ(cal.status, 0) << cal.err;
+    const json out = json::parse(cal.out);
+    ASSERT_TRUE(out.contains("certificate")) << method;
+    const json& c = out["certificate"];
+    ASSERT_TRUE(c["certified"].is_boolean());
+    ASSERT_TRUE(c["objective"].is_number() && c["lower_bound"].is_number() && c["seconds"].is_number());
+    const double objective = c["objective"], bound = c["lower_bound"];
+    EXPECT_LE(bound, objective + 1e-6 * std::max(1.0, std::abs(objective)));
+    EXPECT_GE(c["seconds"].get<double>(), 0.0);
+    EXPECT_TRUE(c["certified"].get<bool>()) << method << ": " << c.dump();  // tight on this instance
+    for (const char* t : {"X", "Z"}) {
+      ASSERT_EQ(c[t].size(), 4u);
+      Eigen::Matrix4d m;
+      for (int r = 0; r < 4; ++r)
+        for (int k = 0; k < 4; ++k) m(r, k) = c[t][r][k].get<double>();
+      const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+      EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+      EXPECT_NEAR(R.determinant(), 1.0, 1e-9);
+      EXPECT_EQ(m.row(3), Eigen::RowVector4d(0, 0, 0, 1));
+    }
+  }
+  // Every method certifies the same global minimum of C.
+  const json a = json::parse(Slurp(TmpDir() + "/certify_ml.out"))["certificate"];
+  const json b = json::parse(Slurp(TmpDir() + "/certify_shah.out"))["certificate"];
+  EXPECT_NEAR(a["objective"].get<double>(), b["objective"].get<double>(),
+              1e-6 * std::max(1.0, a["objective"].get<double>()));
+}
+
+// Bad input, and a method without a solution, still fail in one line.
+TEST(Cli, CertifyWithBadInputOrNoSolutionFailsInOneLine) {
+  const json good = json::parse(Axzb("simulate --stations 6 --seed 4", "certify_bad_src").out);
+  json degenerate = good;
+  for (auto& p : degenerate["pairs"]) p = degenerate["pairs"][0];
+  json too_few = good;
+  while (too_few["pairs"].size() > 2) too_few["pairs"].erase(too_few["pairs"].size() - 1);
+  json not_rotation = good;
+  not_rotation["pairs"][4]["B"][1][1] = 5;
+  const std::pair<json, const char*> cases[] = {
+      {degenerate, "degenerate"}, {too_few, "at least 3 pairs"}, {not_rotation, "pairs[4].B"}};
+  int k = 0;
+  for (const auto& [doc, expected] : cases) {
+    for (const char* method : {"ml", "kronecker", "mpso"}) {
+      const std::string tag = "certify_bad_" + std::to_string(k++);
+      const CliRun r = Axzb("calibrate " + WriteFile(tag + ".json", doc.dump()) + " --certify --method " + method, tag);
+      EXPECT_NE(r.status, 0) << method;
+      EXPECT_TRUE(r.out.empty()) << r.out;
+      EXPECT_TRUE(OneLine(r.err)) << r.err;
+      EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    }
+  }
+}

@@ -7,10 +7,12 @@ import numpy.typing as npt
 from ._axzb import (
     CalibrationResult as CalibrationResult,
     Camera as Camera,
+    Certificate as Certificate,
     ImageCalibrationResult as ImageCalibrationResult,
     Simulation as Simulation,
     Uncertainty as Uncertainty,
     calibrate as calibrate,
+    certify as certify,
     cramer_rao_bound as cramer_rao_bound,
     from_opencv as from_opencv,
     matrix_to_quaternion as matrix_to_quaternion,

@@ -23,6 +23,35 @@ class Uncertainty:
     @property
     def expected_paper_error(self) -> float: """Expected ||X^-X||_F^2 + ||Z^-Z||_F^2, first order."""
 
+class Certificate:
+    """Certificate of global optimality of the chordal cost C(X, Z) (CONTRACT.md)."""
+    @property
+    def certified(self) -> bool: """True only when objective - lower_bound <= 1e-6 max(1, |objective|)."""
+    @property
+    def objective(self) -> float: """C at X, Z."""
+    @property
+    def lower_bound(self) -> float: """A proven lower bound of C over all rigid X, Z."""
+    @property
+    def gap(self) -> float: """objective - lower_bound."""
+    @property
+    def X(self) -> npt.NDArray[np.float64]: """(4, 4) the minimizer certified (or the best found)."""
+    @property
+    def Z(self) -> npt.NDArray[np.float64]: """(4, 4) the minimizer certified (or the best found)."""
+    @property
+    def seconds(self) -> float: """Wall time of the certificate."""
+    @property
+    def source(self) -> str: """'candidate' or 'relaxation'."""
+    @property
+    def fast_path_certified(self) -> bool: """Certified at the candidate, without the relaxation."""
+    @property
+    def relaxation_solved(self) -> bool: """Whether the SDP relaxation ran."""
+    @property
+    def rotation_weight(self) -> float: """w_R of C."""
+    @property
+    def translation_weight(self) -> float: """w_t of C."""
+    @property
+    def noise_estimated(self) -> bool: """The weights come from the noise estimated at the candidate."""
+
 class CalibrationResult:
     """The result of axzb.calibrate (the CLI's JSON output, as attributes)."""
     @property
@@ -47,6 +76,8 @@ class CalibrationResult:
     def summary(self) -> dict[str, float]: """The solver's summary fields (JSON 'info')."""
     @property
     def solve_seconds(self) -> float: """Wall time of the solve alone."""
+    @property
+    def certificate(self) -> Optional[Certificate]: """certify=True: the certificate; else None."""
     def to_json(self) -> str: """The CLI's JSON output as text."""
     def to_dict(self) -> dict[str, Any]: """The CLI's JSON output as a dict."""
 
@@ -104,11 +135,15 @@ def methods() -> list[str]:
 
 def calibrate(A: ArrayLike, B: ArrayLike, method: str = "ml", noise: Optional[NoiseDict] = None,
               robust: bool = False, invert_A: bool = False, invert_B: bool = False, repeat: int = 1,
-              mpso_seed: int = 1, mpso_particles: int = 20, mpso_swarms: int = 8,
+              certify: bool = False, mpso_seed: int = 1, mpso_particles: int = 20, mpso_swarms: int = 8,
               mpso_iterations: int = 100, mpso_threads: int = 0, mpso_polish: bool = True,
               mpso_range_tx: Optional[Tuple[float, float]] = None,
               mpso_range_tz: Optional[Tuple[float, float]] = None) -> CalibrationResult:
     """Solve A_i X = Z B_i; A, B: (n, 4, 4). ValueError on bad input."""
+
+def certify(A: ArrayLike, B: ArrayLike, X: ArrayLike, Z: ArrayLike, noise: Optional[NoiseDict] = None,
+            search: bool = True) -> Certificate:
+    """Certify the global optimality of the chordal cost at (X, Z); search=False: the candidate alone."""
 
 def cramer_rao_bound(A: ArrayLike, B: ArrayLike, X: ArrayLike, Z: ArrayLike,
                      noise: NoiseDict) -> Uncertainty:

@@ -1,6 +1,6 @@
-// axzb.calibrate, axzb.methods, axzb.cramer_rao_bound: numpy in, the
-// library's Calibrate (calibration/calibrate.h) and FirstOrderCovariance
-// (model/uncertainty.h), results out.
+// axzb.calibrate, axzb.methods, axzb.cramer_rao_bound, axzb.certify: numpy
+// in, the library's Calibrate (calibration/calibrate.h), FirstOrderCovariance
+// (model/uncertainty.h) and Certify (certify/certificate.h), results out.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,6 +10,7 @@
 #include "axzb/app/json_io.h"
 #include "axzb/calibration/calibrate.h"
 #include "axzb/calibration/named_options.h"
+#include "axzb/certify/certificate.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/uncertainty.h"
@@ -118,7 +119,79 @@ std::string Repr(const PyCalibration& c) {
   return s.str();
 }
 
+std::string CertificateRepr(const Certificate& c) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "<axzb.Certificate " << (c.certified ? "certified" : "not certified") << ", objective "
+    << c.objective << ", lower_bound " << c.lower_bound;
+  s.precision(3);
+  s << ", gap " << c.gap() << ", from the " << CertificateSourceToString(c.details.source) << ", "
+    << c.seconds * 1e3 << " ms>";
+  return s.str();
+}
+
 }  // namespace
+
+void BindCertificate(py::module_& m) {
+  py::class_<Certificate>(m, "Certificate",
+                          "A certificate of global optimality of the chordal cost C(X, Z) of "
+                          "CONTRACT.md (the JSON key 'certificate').")
+      .def_property_readonly("certified", [](const Certificate& c) { return c.certified; },
+                             "True only when objective - lower_bound <= 1e-6 max(1, |objective|): "
+                             "X, Z are the global minimum of C")
+      .def_property_readonly("objective", [](const Certificate& c) { return c.objective; },
+                             "C at X, Z")
+      .def_property_readonly("lower_bound", [](const Certificate& c) { return c.lower_bound; },
+                             "a proven lower bound of C over all rigid X, Z")
+      .def_property_readonly("gap", &Certificate::gap, "objective - lower_bound")
+      .def_property_readonly("X", [](const Certificate& c) { return c.X.ToMatrix(); },
+                             "(4, 4) the minimizer of C certified (or the best found): camera_from_flange")
+      .def_property_readonly("Z", [](const Certificate& c) { return c.Z.ToMatrix(); },
+                             "(4, 4) world_from_base")
+      .def_property_readonly("seconds", [](const Certificate& c) { return c.seconds; },
+                             "wall time of the certificate")
+      .def_property_readonly("source", [](const Certificate& c) { return CertificateSourceToString(c.details.source); },
+                             "'candidate' (the given X, Z refined) or 'relaxation' (the rounded SDP solution)")
+      .def_property_readonly("fast_path_certified", [](const Certificate& c) { return c.details.fast_certified; },
+                             "certified at the candidate without the relaxation")
+      .def_property_readonly("relaxation_solved", [](const Certificate& c) { return c.details.relaxation_solved; },
+                             "whether the SDP relaxation ran")
+      .def_property_readonly("rotation_weight", [](const Certificate& c) { return c.rotation_weight; }, "w_R of C")
+      .def_property_readonly("translation_weight", [](const Certificate& c) { return c.translation_weight; },
+                             "w_t of C, 1 / length^2")
+      .def_property_readonly("noise_estimated", [](const Certificate& c) { return c.noise_estimated; },
+                             "the weights come from the noise estimated at the candidate")
+      .def("__repr__", &CertificateRepr);
+
+  m.def(
+      "certify",
+      [](py::object A, py::object B, py::object X, py::object Z, py::object noise, bool search) {
+        const Problem problem = ToProblem(A, B, noise);
+        const Eigen::Matrix4d mx = ToMatrix4(X, "X"), mz = ToMatrix4(Z, "Z");
+        ThrowIfFailed(CheckHomogeneous(mx, "X"));
+        ThrowIfFailed(CheckHomogeneous(mz, "Z"));
+        StatusOr<Certificate> c;
+        {
+          py::gil_scoped_release release;
+          const Rigid3 x = Rigid3::FromMatrix(mx), z = Rigid3::FromMatrix(mz);
+          c = search ? Certify(problem, x, z) : CertifyCandidate(problem, x, z);
+        }
+        ThrowIfFailed(c.check);
+        return c.value;
+      },
+      py::arg("A"), py::arg("B"), py::arg("X"), py::arg("Z"), py::arg("noise") = py::none(),
+      py::arg("search") = true,
+      R"doc(Certify the global optimality of the chordal cost C of CONTRACT.md at (X, Z).
+
+A, B: (n, 4, 4) pairs as for axzb.calibrate; X, Z: (4, 4) the candidate (a
+method's answer); noise: as for axzb.calibrate (None: the weights of C from
+the noise estimated at X, Z). The candidate is refined to the local minimum
+of C it lies in and certified there; with search=True (the default) the SDP
+relaxation is solved when that does not certify, and its solution certified
+in turn; search=False certifies the given candidate alone (a local minimum
+that is not global comes back with certified False). Returns an
+axzb.Certificate; ValueError on bad input.)doc");
+}
 
 void BindUncertainty(py::module_& m) {
   py::class_<Uncertainty>(m, "Uncertainty",
@@ -200,6 +273,9 @@ void BindCalibrate(py::module_& m) {
                              "the solver's summary fields by name (the JSON key 'info')")
       .def_property_readonly("solve_seconds", [](const PyCalibration& c) { return c.report.solve_seconds; },
                              "wall time of the solve alone (median over `repeat` solves)")
+      .def_property_readonly(
+          "certificate", [](const PyCalibration& c) { return c.report.certificate; },
+          "certify=True: the axzb.Certificate of global optimality of the chordal cost; else None")
       .def("to_json", [](const PyCalibration& c) { return ReportToJson(c.report, c.method); },
            "the CLI's JSON output (axzb calibrate), as text")
       .def("to_dict", [](const PyCalibration& c) { return JsonLoads(ReportToJson(c.report, c.method)); },
@@ -216,7 +292,7 @@ void BindCalibrate(py::module_& m) {
   m.def(
       "calibrate",
       [](py::object A, py::object B, const std::string& method, py::object noise, bool robust,
-         bool invert_A, bool invert_B, int repeat, uint64_t mpso_seed, int mpso_particles,
+         bool invert_A, bool invert_B, int repeat, bool certify, uint64_t mpso_seed, int mpso_particles,
          int mpso_swarms, int mpso_iterations, int mpso_threads, bool mpso_polish,
          std::optional<std::pair<double, double>> mpso_range_tx,
          std::optional<std::pair<double, double>> mpso_range_tz) {
@@ -226,6 +302,7 @@ void BindCalibrate(py::module_& m) {
         named.invert_A = invert_A;
         named.invert_B = invert_B;
         named.repeat = repeat;
+        named.certify = certify;
         named.mpso.seed = mpso_seed;
         named.mpso.swarm_size = mpso_particles;
         named.mpso.num_swarms = mpso_swarms;
@@ -239,7 +316,7 @@ void BindCalibrate(py::module_& m) {
       },
       py::arg("A"), py::arg("B"), py::arg("method") = MethodToString(CalibrateOptions().method),
       py::arg("noise") = py::none(), py::arg("robust") = false, py::arg("invert_A") = false,
-      py::arg("invert_B") = false, py::arg("repeat") = 1,
+      py::arg("invert_B") = false, py::arg("repeat") = 1, py::arg("certify") = false,
       py::arg("mpso_seed") = MpsoOptions().seed, py::arg("mpso_particles") = MpsoOptions().swarm_size,
       py::arg("mpso_swarms") = MpsoOptions().num_swarms,
       py::arg("mpso_iterations") = MpsoOptions().max_iterations,
@@ -256,6 +333,8 @@ deviation per axis of the measurement noise (a side left out is exact).
 robust: tolerate outlier pairs (RANSAC, then the method on the inliers).
 invert_A: the A_i are camera_from_world (OpenCV, PnP); invert_B: the B_i are
 flange_from_base. repeat: solve this many times, solve_seconds is the median.
+certify: also certify the global optimality of the chordal cost of CONTRACT.md
+from the method's answer (result.certificate, an axzb.Certificate).
 mpso_*: the options of `--method mpso` (seed, particles per swarm, swarms,
 iterations, threads (0: all cores), the final polish, search ranges (lo, hi)
 of each component of t_X and t_Z).

@@ -11,6 +11,7 @@
 namespace axzb::python {
 
 void BindUncertainty(pybind11::module_& m);  // axzb.Uncertainty (before its users)
+void BindCertificate(pybind11::module_& m);  // axzb.Certificate, certify (before calibrate)
 void BindCalibrate(pybind11::module_& m);    // calibrate, methods, cramer_rao_bound
 void BindSimulation(pybind11::module_& m);   // simulate, study
 void BindImages(pybind11::module_& m);       // calibrate_images

@@ -6,6 +6,7 @@
 PYBIND11_MODULE(_axzb, m) {
   m.doc() = "axzb: simultaneous robot-world and hand-eye calibration, A_i X = Z B_i (compiled core)";
   axzb::python::BindUncertainty(m);
+  axzb::python::BindCertificate(m);
   axzb::python::BindCalibrate(m);
   axzb::python::BindSimulation(m);
   axzb::python::BindImages(m);
