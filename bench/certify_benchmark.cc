@@ -18,8 +18,9 @@
 //     `ml` as it is (started from `kronecker`): the final ML cost of each
 //     against the best of both and of 8 more starts (random rotations), the
 //     fraction of instances where each ends above that best (a failure:
-//     a local minimum of the likelihood), and where the certified start is
-//     lower, equal or higher than today's.
+//     a local minimum of the likelihood), where the better of the two
+//     does, and where the certified start is lower, equal or higher than
+//     today's.
 //
 //   build/bench/axzb_certify_benchmark [--trials T]
 #include <algorithm>
@@ -104,7 +105,7 @@ void FastPathTimes() {
 }
 
 struct MlComparison {
-  int instances = 0, today_fails = 0, certified_fails = 0, lower = 0, equal = 0, higher = 0;
+  int instances = 0, today_fails = 0, certified_fails = 0, both_fail = 0, lower = 0, equal = 0, higher = 0;
 };
 
 void HardInstances(int trials) {
@@ -163,6 +164,7 @@ void HardInstances(int trials) {
     ++cmp.instances;
     cmp.today_fails += today > best + tol;
     cmp.certified_fails += certified > best + tol;
+    cmp.both_fail += std::min(today, certified) > best + tol;
     const double diff_tol = 1e-6 * std::max(1.0, std::min(today, certified));
     if (certified < today - diff_tol) {
       ++cmp.lower;
@@ -189,6 +191,8 @@ void HardInstances(int trials) {
   std::printf("   ends above the best of 10 starts: today %d (%.1f%%), from the certified start %d (%.1f%%)\n",
               cmp.today_fails, Percent(cmp.today_fails, cmp.instances), cmp.certified_fails,
               Percent(cmp.certified_fails, cmp.instances));
+  std::printf("   the better of the two starts ends above it: %d (%.1f%%)\n", cmp.both_fail,
+              Percent(cmp.both_fail, cmp.instances));
   std::printf("   final ML cost from the certified start: lower %d, equal %d, higher %d\n", cmp.lower, cmp.equal,
               cmp.higher);
 }

@@ -6,9 +6,9 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake libeigen3-dev libceres-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev
           nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
-          libbenchmark-dev python3-matplotlib
+          libbenchmark-dev python3-matplotlib coinor-csdp
           pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv python3-venv
-          clang libclang-rt-14-dev)  # clang: the fuzzing build
+          clang libclang-rt-14-dev)  # clang: the fuzzing build; coinor-csdp: the tests' reference SDP solver (certify/)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -182,6 +182,8 @@ StatusOr<ChordalCertificate> internal::CertifyChordalCore(const ChordalProblem& 
       out.lower_bound = std::max(out.lower_bound, second.bound.lower_bound);
     }
   }
+  // C is a sum of squares: 0 is a bound too.
+  out.lower_bound = std::max(out.lower_bound, 0.0);
   out.X = best.X;
   out.Z = best.Z;
   out.certified = WithinGap(out.objective, out.lower_bound, options.relative_gap);

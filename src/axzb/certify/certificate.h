@@ -55,6 +55,7 @@
 //     refined as in 4 and certified as in 4. The best of the two candidates
 //     is returned with the best of the bounds. A relaxation that is not
 //     tight leaves a gap: certified is false and the gap says how far.
+//     C is a sum of squares, so the bound is at least 0.
 //  6. certified = objective - lower_bound <= relative_gap max(1, |objective|)
 //     (CONTRACT.md: relative_gap = 1e-6).
 // The SDP solver is the library's own (numerics/sdp.h: HKM primal-dual

@@ -468,6 +468,25 @@ TEST(Certify, DoesNotDependOnTheLengthUnit) {
   }
 }
 
+// Precise data (0.01 degree and 0.01 mm, 1e5 below the stations' spread):
+// C's curvature is 1e8 times its minimum, which the bound resolves in
+// extended precision.
+TEST(Certify, CertifiesPreciseData) {
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    SimulationOptions o;
+    o.num_stations = 10;
+    o.distribution = NoiseDistribution::kGaussian;
+    o.rotation_sigma_deg = 0.01;
+    o.translation_sigma = 0.01;
+    o.seed = seed;
+    const Simulation sim = Simulate(o);
+    const StatusOr<Certificate> c = Certify(sim.problem, sim.X_true, sim.Z_true);
+    ASSERT_TRUE(c.ok());
+    EXPECT_TRUE(c.value.certified) << seed << ": gap " << c.value.gap() << " at " << c.value.objective;
+    EXPECT_TRUE(c.value.details.fast_certified) << seed;
+  }
+}
+
 // Without a noise model the weights are those of the noise ml estimates at
 // the candidate.
 TEST(Certify, WithoutNoiseModelWeightsFromTheEstimatedNoise) {

@@ -69,8 +69,8 @@ bool SdpOptions::IsValid(std::string* error) const {
     *error = "sdp: tolerance must be in (0, 1)";
     return false;
   }
-  if (std::isnan(stop_at_dual_objective)) {
-    *error = "sdp: stop_at_dual_objective must not be NaN";
+  if (std::isnan(stop_at_dual_objective) || std::isnan(stop_at_primal_objective)) {
+    *error = "sdp: the stopping objectives must not be NaN";
     return false;
   }
   return true;
@@ -263,6 +263,9 @@ SdpResult SolveSdp(const SdpProblem& problem, const SdpOptions& options) {
     const double d_inf = Rd.norm() / (1.0 + s.C.norm());
     if (gap < options.tolerance && p_inf < options.tolerance && d_inf < options.tolerance) {
       return finish(true, false);
+    }
+    if (p_inf < 1e-8 && s.c_scale * primal <= options.stop_at_primal_objective) {
+      return finish(false, true);
     }
     if (s.c_scale * dual >= options.stop_at_dual_objective &&
         Eigen::LLT<MatrixXd>(DualSlack(s, y)).info() == Eigen::Success) {

@@ -73,6 +73,11 @@ struct SdpOptions {
   // Stop early, once the dual iterate is feasible (C - sum y A positive
   // definite) with b^T y >= this (infinity: never).
   double stop_at_dual_objective = std::numeric_limits<double>::infinity();
+  // Stop early, once the primal iterate is feasible to 1e-8 (relative) with
+  // <C, X> <= this (-infinity: never): the dual optimum is then below it
+  // (up to that infeasibility), for a caller that only needs to know
+  // whether the dual optimum exceeds a threshold.
+  double stop_at_primal_objective = -std::numeric_limits<double>::infinity();
   // A dual start y (m entries) with C - sum y A positive definite, or empty
   // for the infeasible start. A y that is not dual feasible is ignored.
   Eigen::VectorXd dual_start;
@@ -82,7 +87,7 @@ struct SdpOptions {
 
 struct SdpResult {
   bool converged = false;        // to `tolerance`
-  bool stopped_early = false;    // at stop_at_dual_objective
+  bool stopped_early = false;    // at stop_at_dual_objective or stop_at_primal_objective
   int iterations = 0;
   Eigen::MatrixXd X;             // primal, n x n
   Eigen::VectorXd y;             // dual, m

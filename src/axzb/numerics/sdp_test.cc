@@ -113,6 +113,21 @@ TEST(SolveSdp, StopsAtADualTargetFromAFeasibleStart) {
   EXPECT_GT(MinEigenvalue(C - r.y(0) * MatrixXd::Identity(n, n)), 0.0);
 }
 
+// The primal value bounds the dual optimum from above: a caller that needs
+// the dual optimum above a threshold may stop once the primal is below it.
+TEST(SolveSdp, StopsWhenThePrimalShowsTheDualOptimumIsBelowAThreshold) {
+  std::mt19937 rng(6);
+  const int n = 8;
+  const MatrixXd C = RandomSymmetric(n, &rng);
+  SdpProblem p{C, {Trace(n)}, VectorXd::Ones(1)};
+  SdpOptions options;
+  options.stop_at_primal_objective = MinEigenvalue(C) + 0.5;
+  const SdpResult r = SolveSdp(p, options);
+  EXPECT_TRUE(r.stopped_early);
+  EXPECT_LE(r.primal_objective, MinEigenvalue(C) + 0.5);
+  EXPECT_GE(r.primal_objective, MinEigenvalue(C) - 1e-6);
+}
+
 TEST(SdpOptions, IsValid) {
   std::string error;
   EXPECT_TRUE(SdpOptions().IsValid(&error));

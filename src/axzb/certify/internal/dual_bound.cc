@@ -11,8 +11,6 @@
 namespace axzb::internal {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-
 Eigen::MatrixXd Combination(const std::vector<SparseSymmetric>& constraints, const Eigen::VectorXd& lambda,
                             int n) {
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
@@ -39,21 +37,29 @@ bool WithinGap(double objective, double lower_bound, double relative_gap) {
 
 DualBound BoundFromMultipliers(const ReducedCost& cost, const std::vector<SparseSymmetric>& constraints,
                                const Eigen::VectorXd& multipliers) {
+  using Real = ReducedCost::Real;
+  const Real eps = std::numeric_limits<Real>::epsilon();
   const int N = cost.dimension();
-  const double norm_r2 = 3.0 * cost.num_rotations() + 1.0;
-  Eigen::MatrixXd S = cost.Q - Combination(constraints, multipliers, N);
-  S = 0.5 * (S + S.transpose());
-  const Eigen::VectorXd eig =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
-  double weighted = 0.0;
+  const Real norm_r2 = 3.0L * cost.num_rotations() + 1.0L;
+  ReducedCost::ExtendedMatrix S = cost.Q_extended;
+  Real weighted = 0.0;
   for (size_t c = 0; c < constraints.size(); ++c) {
-    weighted += std::abs(multipliers(c)) * constraints[c].FrobeniusNorm();
+    const Real lambda = multipliers(c);
+    for (const SymmetricEntry& e : constraints[c].entries) {
+      S(e.row, e.col) -= lambda * e.value;
+      if (e.row != e.col) S(e.col, e.row) -= lambda * e.value;
+    }
+    weighted += std::abs(lambda) * constraints[c].FrobeniusNorm();
   }
-  const double allowance = cost.rounding + 4.0 * N * kEps * (eig.cwiseAbs().maxCoeff() + weighted);
+  const Eigen::Matrix<Real, Eigen::Dynamic, 1> eig =
+      Eigen::SelfAdjointEigenSolver<ReducedCost::ExtendedMatrix>(S, Eigen::EigenvaluesOnly).eigenvalues();
+  const Real allowance = cost.rounding + 2 * eps * (cost.Q_extended.norm() + weighted) +
+                         4 * N * eps * eig.cwiseAbs().maxCoeff();
   DualBound out;
-  out.min_eigenvalue = eig(0);
+  out.min_eigenvalue = static_cast<double>(eig(0));
   out.multiplier_h = multipliers(multipliers.size() - 1);
-  out.lower_bound = out.multiplier_h + norm_r2 * (std::min(0.0, eig(0)) - allowance);
+  out.lower_bound =
+      static_cast<double>(out.multiplier_h + norm_r2 * (std::min<Real>(0.0, eig(0)) - allowance));
   if (!std::isfinite(out.lower_bound)) out.lower_bound = -std::numeric_limits<double>::infinity();
   return out;
 }
@@ -115,6 +121,9 @@ FastCertificate CertifyLocalMinimum(const ReducedCost& cost,
   sdp_options.dual_start(p) = c_min - 1e-3 * sdp.C.norm() - 1e-300;
   sdp_options.stop_at_dual_objective =
       std::max(4.0 * b2 / slack, 1e-9 * sdp.C.norm());
+  // The primal value bounds max t from above: below -slack no member of the
+  // family certifies, and the slow path takes over.
+  sdp_options.stop_at_primal_objective = -slack;
   const SdpResult result = SolveSdp(sdp, sdp_options);
   out.sdp_iterations = std::max(1, result.iterations);
   const DualBound optimized =

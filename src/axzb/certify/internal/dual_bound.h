@@ -2,11 +2,14 @@
 // the fast path's multipliers at a local minimum.
 //
 // Bound (step 3): S = Q - sum_c lambda_c A_c (rotation_constraints.h; the
-// last multiplier is lambda_h of h^2 = 1) and
+// last multiplier is lambda_h of h^2 = 1), formed and decomposed in the
+// extended precision of ReducedCost::Q_extended (eps its epsilon), and
 //     bound = lambda_h + min(0, lambda_min(S)) (3K + 1) - (3K + 1) e,
-//     e = Q's rounding allowance + 4 N eps (||S||_2 + sum |lambda_c| ||A_c||_F),
-// the second term of e for forming S and for the computed eigenvalue
-// (backward stable: exact for a matrix within ~N eps ||S|| of S).
+//     e = Q's rounding allowance + 2 eps (||Q||_F + sum |lambda_c| ||A_c||_F)
+//         + 4 N eps ||S||_2,
+// the second term for forming S (each entry a short sum) and the third for
+// the computed eigenvalue (backward stable: exact for a matrix within
+// ~N eps ||S|| of S).
 //
 // Multipliers (step 4): at r* the first-order conditions S(lambda) r* = 0
 // are linear, L lambda = Q r* with L = [A_1 r*, ..., A_m r*]: the least-norm
@@ -17,7 +20,9 @@
 //     max t  s.t.  P^T S(lambda_0 + N mu) P - t I  PSD,
 // solved by numerics/sdp.h from the dual-feasible start mu = 0 and stopped
 // as soon as t is large enough for the bound to certify (t >= 4 |b|^2 /
-// tol, b = P^T S r*^, tol the slack of the relative gap), or at the optimum.
+// tol, b = P^T S r*^, tol the slack of the relative gap), or as soon as its
+// primal value shows that max t is below -tol (no member certifies), or at
+// the optimum.
 #ifndef AXZB_CERTIFY_INTERNAL_DUAL_BOUND_H_
 #define AXZB_CERTIFY_INTERNAL_DUAL_BOUND_H_
 

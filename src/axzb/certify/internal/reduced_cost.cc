@@ -12,10 +12,12 @@ namespace axzb::internal {
 
 namespace {
 
+using Real = ReducedCost::Real;
+
 // Kronecker product of 3 x 3 (or 3 x 1) blocks.
 template <typename A, typename B>
-Eigen::MatrixXd Kron(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
-  Eigen::MatrixXd out(a.rows() * b.rows(), a.cols() * b.cols());
+ReducedCost::ExtendedMatrix Kron(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
+  ReducedCost::ExtendedMatrix out(a.rows() * b.rows(), a.cols() * b.cols());
   for (Eigen::Index i = 0; i < a.rows(); ++i) {
     for (Eigen::Index j = 0; j < a.cols(); ++j) {
       out.block(i * b.rows(), j * b.cols(), b.rows(), b.cols()) = a(i, j) * b;
@@ -27,68 +29,113 @@ Eigen::MatrixXd Kron(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& 
 }  // namespace
 
 StatusOr<ReducedCost> ReduceTranslations(const ChordalProblem& problem) {
+  using Matrix = ReducedCost::ExtendedMatrix;
+  using Matrix3 = Eigen::Matrix<Real, 3, 3>;
+  using Vector3 = Eigen::Matrix<Real, 3, 1>;
   ReducedCost out;
   out.num_x = problem.num_x;
   out.num_z = problem.num_z;
   const int K = out.num_rotations();
   const int N = out.dimension();
   const int h = N - 1;
-  Eigen::MatrixXd Q_R = Eigen::MatrixXd::Zero(N, N);
-  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(N, N);
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(3 * K, N);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * K, 3 * K);
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  Matrix Q_R = Matrix::Zero(N, N);
+  Matrix F = Matrix::Zero(N, N);
+  Matrix G = Matrix::Zero(3 * K, N);
+  Matrix H = Matrix::Zero(3 * K, 3 * K);
+  const Matrix3 I = Matrix3::Identity();
+  // The centres c_A, c_B of each Z's terms (weighted means of t_A, t_B).
+  std::vector<Vector3> c_A(problem.num_z, Vector3::Zero()), c_B = c_A;
+  std::vector<Real> weight(problem.num_z, 0.0);
+  for (const ChordalTerm& term : problem.terms) {
+    c_A[term.z] += term.translation_weight * term.A.translation.cast<Real>();
+    c_B[term.z] += term.translation_weight * term.B.translation.cast<Real>();
+    weight[term.z] += term.translation_weight;
+  }
+  for (int k = 0; k < problem.num_z; ++k) {
+    c_A[k] /= weight[k];
+    c_B[k] /= weight[k];
+  }
+  // Per term, entry by entry (the blocks of certify's derivation: Kronecker
+  // products of 3 x 3 rotations and 3-vectors, written out).
   for (const ChordalTerm& term : problem.terms) {
     const int x = term.x, z = problem.num_x + term.z;  // rotation (and translation) indices
-    const Eigen::Matrix3d& Ra = term.A.rotation;
-    const Eigen::Matrix3d& Rb = term.B.rotation;
-    const double wr = term.rotation_weight, wt = term.translation_weight;
-    // Rotation residual: its normal matrix has identity diagonal blocks.
-    Q_R.block<9, 9>(9 * x, 9 * x).diagonal().array() += wr;
-    Q_R.block<9, 9>(9 * z, 9 * z).diagonal().array() += wr;
-    const Eigen::MatrixXd cross = -wr * Kron(Ra.transpose(), Rb.transpose());
-    Q_R.block<9, 9>(9 * x, 9 * z) += cross;
-    Q_R.block<9, 9>(9 * z, 9 * x) += cross.transpose();
-    // Translation residual R_A t_X - t_Z + U [vec R_Z; h].
-    Eigen::Matrix<double, 3, 10> U;
-    U.leftCols<9>() = -Kron(I, term.B.translation.transpose());
-    U.col(9) = term.A.translation;
-    const Eigen::Matrix<double, 10, 10> UtU = wt * U.transpose() * U;
-    F.block<9, 9>(9 * z, 9 * z) += UtU.topLeftCorner<9, 9>();
-    F.block<9, 1>(9 * z, h) += UtU.topRightCorner<9, 1>();
-    F.block<1, 9>(h, 9 * z) += UtU.bottomLeftCorner<1, 9>();
-    F(h, h) += UtU(9, 9);
-    const Eigen::Matrix<double, 3, 10> RtU = wt * Ra.transpose() * U;
-    G.block<3, 9>(3 * x, 9 * z) += RtU.leftCols<9>();
-    G.block<3, 1>(3 * x, h) += RtU.col(9);
-    G.block<3, 9>(3 * z, 9 * z) -= wt * U.leftCols<9>();
-    G.block<3, 1>(3 * z, h) -= wt * U.col(9);
-    H.block<3, 3>(3 * x, 3 * x) += wt * I;
-    H.block<3, 3>(3 * z, 3 * z) += wt * I;
-    H.block<3, 3>(3 * x, 3 * z) -= wt * Ra.transpose();
-    H.block<3, 3>(3 * z, 3 * x) -= wt * Ra;
+    const Matrix3 Ra = term.A.rotation.cast<Real>();
+    const Matrix3 Rb = term.B.rotation.cast<Real>();
+    const Real wr = term.rotation_weight, wt = term.translation_weight;
+    const Vector3 a = term.A.translation.cast<Real>() - c_A[term.z];
+    const Vector3 b = term.B.translation.cast<Real>() - c_B[term.z];
+    // Rotation residual (R_A (x) I) vec R_X - (I (x) R_B^T) vec R_Z: identity
+    // diagonal blocks, cross block -(R_A^T (x) R_B^T).
+    for (int k = 0; k < 9; ++k) {
+      Q_R(9 * x + k, 9 * x + k) += wr;
+      Q_R(9 * z + k, 9 * z + k) += wr;
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        for (int k = 0; k < 3; ++k) {
+          for (int l = 0; l < 3; ++l) {
+            const Real v = -wr * Ra(j, i) * Rb(l, k);
+            Q_R(9 * x + 3 * i + k, 9 * z + 3 * j + l) += v;
+            Q_R(9 * z + 3 * j + l, 9 * x + 3 * i + k) += v;
+          }
+        }
+      }
+    }
+    // Translation residual R_A t_X - t_Z + U [vec R_Z; h] with
+    // U = [-(I (x) b^T), a]: U^T U = [I (x) b b^T, -(a (x) b); ., |a|^2],
+    // G = [R_A^T U; -U], H = [I, -R_A^T; -R_A, I], all times w_t.
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        for (int l = 0; l < 3; ++l) F(9 * z + 3 * i + k, 9 * z + 3 * i + l) += wt * b(k) * b(l);
+        const Real v = -wt * a(i) * b(k);
+        F(9 * z + 3 * i + k, h) += v;
+        F(h, 9 * z + 3 * i + k) += v;
+        G(3 * z + i, 9 * z + 3 * i + k) += wt * b(k);
+        for (int r = 0; r < 3; ++r) G(3 * x + r, 9 * z + 3 * i + k) -= wt * Ra(i, r) * b(k);
+      }
+    }
+    F(h, h) += wt * a.squaredNorm();
+    const Vector3 Rta = Ra.transpose() * a;
+    for (int i = 0; i < 3; ++i) {
+      G(3 * x + i, h) += wt * Rta(i);
+      G(3 * z + i, h) -= wt * a(i);
+      H(3 * x + i, 3 * x + i) += wt;
+      H(3 * z + i, 3 * z + i) += wt;
+      for (int j = 0; j < 3; ++j) {
+        H(3 * x + i, 3 * z + j) -= wt * Ra(j, i);
+        H(3 * z + i, 3 * x + j) -= wt * Ra(i, j);
+      }
+    }
   }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-  const Eigen::VectorXd d = ldlt.vectorD().cwiseAbs();
+  const Eigen::LDLT<Matrix> ldlt(H);
+  const Eigen::Matrix<Real, Eigen::Dynamic, 1> d = ldlt.vectorD().cwiseAbs();
   if (ldlt.info() != Eigen::Success || !(d.minCoeff() > kSingularTranslations * d.maxCoeff())) {
     return {Check::Fail(Status::kDegenerate,
                         "certify: degenerate motion: the translations of X and Z are not "
                         "determined by the pairs"),
             {}};
   }
-  out.translations = -ldlt.solve(G);
-  const Eigen::MatrixXd schur = G.transpose() * out.translations;  // -G^T H^-1 G
-  out.Q = Q_R + F + schur;
-  out.Q = 0.5 * (out.Q + out.Q.transpose());
+  Matrix translations = -ldlt.solve(G);
+  const Matrix schur = G.transpose() * translations;  // -G^T H^-1 G
+  // Back from the centred data: t_Z = t_Z' + c_A - R_Z c_B.
+  for (int k = 0; k < problem.num_z; ++k) {
+    const int z = problem.num_x + k;
+    translations.block<3, 9>(3 * z, 9 * z) -= Kron(I, c_B[k].transpose());
+    translations.block<3, 1>(3 * z, h) += c_A[k];
+  }
+  out.Q_extended = Q_R + F + schur;
+  out.Q_extended = (out.Q_extended + out.Q_extended.transpose()) / 2;
+  out.Q = out.Q_extended.cast<double>();
+  out.translations = translations.cast<double>();
   if (!out.Q.allFinite() || !out.translations.allFinite()) {
     return {Check::Fail(Status::kInvalidInput,
                         "certify: the cost overflows double precision (are the translations "
                         "and the noise levels in a sane unit?)"),
             {}};
   }
-  const double addends = static_cast<double>(problem.terms.size() + 3 * K + N);
-  out.rounding = addends * std::numeric_limits<double>::epsilon() *
-                 (Q_R.norm() + F.norm() + schur.norm());
+  const Real addends = static_cast<Real>(problem.terms.size() + 3 * K + N);
+  out.rounding = static_cast<double>(addends * std::numeric_limits<Real>::epsilon() *
+                                     (Q_R.norm() + F.norm() + schur.norm()));
   return {Check::Ok(), out};
 }
 

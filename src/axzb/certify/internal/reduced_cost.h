@@ -8,6 +8,11 @@
 //     min over t of C = r^T Q r,  Q = Q_R + F - G^T H^-1 G,  t = -H^-1 G r.
 // H is singular when the motion does not determine the translations
 // (numerics/translations.h, the same test and threshold: kDegenerate).
+// For accuracy the translations of each Z's terms are first centred,
+// t_A - c_A and t_B - c_B (weighted means): C is unchanged when t_Z takes
+// up the shift, t_Z = t_Z' + c_A - R_Z c_B, which `translations` includes;
+// Q's entries are then of the size of the stations' spread, not of their
+// distance from the origin.
 #ifndef AXZB_CERTIFY_INTERNAL_REDUCED_COST_H_
 #define AXZB_CERTIFY_INTERNAL_REDUCED_COST_H_
 
@@ -21,14 +26,21 @@
 namespace axzb::internal {
 
 struct ReducedCost {
+  // Q is accumulated in extended precision (long double: 64-bit mantissa on
+  // x86-64) and kept so, for the bound (dual_bound.h): its precision limits
+  // how small a gap can be resolved on precise data.
+  using Real = long double;
+  using ExtendedMatrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>;
   int num_x = 0;
   int num_z = 0;
   int num_rotations() const { return num_x + num_z; }
   int dimension() const { return 9 * num_rotations() + 1; }  // of r
-  Eigen::MatrixXd Q;             // dimension x dimension, PSD
+  ExtendedMatrix Q_extended;     // dimension x dimension, PSD
+  Eigen::MatrixXd Q;             // the same in double, for the local steps
   Eigen::MatrixXd translations;  // 3K x dimension: t = translations * r
-  // Allowance for the absolute rounding error of Q's entries (a sum of
-  // terms of the size of Q_R, F and G^T H^-1 G, one eps each per addend).
+  // Allowance for the absolute rounding error of Q_extended's entries (a
+  // sum of terms of the size of Q_R, F and G^T H^-1 G, one epsilon of Real
+  // each per addend).
   double rounding = 0.0;
 };
 
