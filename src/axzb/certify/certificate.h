@@ -35,7 +35,9 @@
 //         r^T Q r = lambda_h + r^T S r >= lambda_h + lambda_min(S) ||r||^2,
 //     with ||r||^2 = 3K + 1 on the feasible set. So
 //         lower_bound = lambda_h + min(0, lambda_min(S)) (3K + 1) - e,
-//     e an allowance for the rounding of Q, S and the eigenvalue, is a
+//     e an allowance for the rounding of Q, S and the eigenvalue (all three
+//     in extended precision, long double, so that precise data, whose C
+//     has a curvature many orders above its minimum, can be resolved), is a
 //     proven bound whatever lambda is: a slightly negative eigenvalue
 //     loosens the bound, it never makes a false certificate (Rosen et al.,
 //     SE-Sync, 2019, for this check by the minimum eigenvalue).

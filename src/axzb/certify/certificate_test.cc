@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -351,7 +353,8 @@ class CsdpReference {
     }
     constraints.push_back({{double(h), double(h), 1.0}});
 
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "axzb_certify_test";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("axzb_certify_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const std::string input = (dir / (name + ".dat-s")).string();
     std::ofstream f(input);
@@ -389,6 +392,8 @@ class CsdpReference {
     }
     out.value = -primal * scale;
     out.accuracy = xz * (1.0 + std::abs(primal) + std::abs(dual)) * scale;
+    log.close();
+    std::filesystem::remove_all(dir);
     return out;
   }
 
