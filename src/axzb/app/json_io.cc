@@ -113,7 +113,6 @@ json RotationDeterminationToJson(const RotationDetermination& r) {
   return out;
 }
 
-// Infinite values (a singular information matrix) are written as null.
 // CONTRACT.md's keys, then what the certificate did.
 json CertificateToJson(const Certificate& c) {
   const CertificateDetails& d = c.details;
@@ -133,6 +132,7 @@ json CertificateToJson(const Certificate& c) {
           {"noise_estimated", c.noise_estimated}};
 }
 
+// Infinite values (a singular information matrix) are written as null.
 json DiagnosticsToJson(const Diagnostics& d) {
   json out;
   out["num_pairs"] = d.num_pairs;
