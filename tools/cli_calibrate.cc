@@ -56,6 +56,9 @@ Command AddCalibrateCommand(CLI::App* parent) {
   app->add_flag("--robust", args->named.robust,
                 "tolerate outlier pairs (RANSAC over sets of 3 pairs, then the method on the "
                 "inliers); adds \"inliers\" to the output");
+  app->add_flag("--certify", args->named.certify,
+                "certify the global optimality of the chordal cost (docs/formats.md); adds "
+                "\"certificate\" to the output");
   app->add_option("--mpso-seed", args->named.mpso.seed, "mpso: random seed; the same seed gives the same result")
       ->capture_default_str();
   app->add_option("--mpso-particles", args->named.mpso.swarm_size, "mpso: particles per swarm")

@@ -1,7 +1,7 @@
 # The libraries, one per group of layers (DEVELOPING.md draws them), and
 # the names find_package(axzb) exports them under:
-#   axzb             axzb::axzb        core, numerics, model, solvers,
-#                                      calibration: the calibration library
+#   axzb             axzb::axzb        core, numerics, model, certify,
+#                                      solvers, calibration: the calibration library
 #                                      (no file I/O, no processes)
 #   axzb_planning    axzb::planning    the station planner, incremental
 #                                      calibration, the drift check (pose
@@ -28,7 +28,7 @@ function(axzb_layer_sources out)
   set(${out} ${sources} PARENT_SCOPE)
 endfunction()
 
-axzb_layer_sources(AXZB_SOURCES core numerics model solvers calibration)
+axzb_layer_sources(AXZB_SOURCES core numerics model certify solvers calibration)
 add_library(axzb ${AXZB_SOURCES})
 add_library(axzb::axzb ALIAS axzb)
 target_include_directories(axzb PUBLIC

@@ -44,8 +44,11 @@ StatusOr<NoiseModel> ParseNoiseJson(const std::string& text);
 // "info" (the solver's summary fields), "warnings", "diagnostics",
 // "solve_seconds", "inliers" (robust), "uncertainty" when the method gives
 // one: {"X": {"rotation_deg", "translation"}, "Z": {...}, "covariance":
-// 12x12 over (w_X, v_X, w_Z, v_Z), rotations in radians}}. Must only be
-// called for an ok() result.
+// 12x12 over (w_X, v_X, w_Z, v_Z), rotations in radians}, and "certificate"
+// when one was asked for: {"certified", "objective", "lower_bound", "X",
+// "Z", "seconds", then "gap", "source", "fast_path_certified",
+// "relaxation_solved", "candidate_objective", the weights and
+// "noise_estimated"}. Must only be called for an ok() result.
 std::string ReportToJson(const CalibrationReport& report, Method method);
 
 // The simulate output: the input format plus "truth": {"X", "Z"}, "units"
