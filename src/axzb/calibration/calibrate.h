@@ -37,6 +37,7 @@
 #include "axzb/calibration/robust.h"
 #include "axzb/calibration/solve.h"
 #include "axzb/certify/certificate.h"
+#include "axzb/core/option_names.h"
 #include "axzb/core/problem.h"
 
 namespace axzb {
@@ -62,6 +63,11 @@ struct CalibrateOptions {
   // Certify the global optimality of the chordal cost (step 8).
   bool certify = false;
   CertifyOptions certify_options;
+  // Labelled problems (labelled.h): one X per X label and one Z per Z label
+  // bind every measurement exactly (no partial pooling).
+  bool rigid_cell = false;
+  // Who called: messages name options in the caller's words (option_names.h).
+  Caller caller = Caller::kCpp;
 
   bool IsValid(std::string* error) const;
 };

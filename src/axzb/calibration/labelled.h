@@ -1,0 +1,107 @@
+// The joint calibration of a whole cell: every X and Z of a labelled problem
+// (core/labelled_problem.h) from all measurements together.
+//
+// The measurement graph. Unknowns are nodes, a measurement A_m X_x = Z_z B_m
+// an edge between X_x and Z_z. Connected components are solved
+// independently (a warning names them: nothing ties their frames together).
+// An unknown is undetermined, and the calibration an error naming it, when
+// it has fewer than 3 measurements, when its measurements hold no rotation
+// (one flange orientation), or when the joint information matrix leaves a
+// direction of it undetermined (model/observability.h, the same wording as
+// the pose level).
+//
+// Methods:
+//  - `ml` (default): the maximum-likelihood estimate of every unknown at
+//    once (solvers/ml.h, internal/ml_objective.h), with the noise model of
+//    each measurement (its labels' per-label levels, else the default;
+//    without any model, each camera-target pair's noise estimated from its
+//    residuals). Partial pooling (the default; not with `rigid_cell`): real
+//    cells are not exactly rigid across sensors (time offsets, per-camera
+//    detection biases, mounts that flex), so each camera-target pair p sees
+//    X_x (+) dX_p and Z_z (+) dZ_p, its own deviations, under a zero-mean
+//    Gaussian prior of per-axis deviations (tau_r, tau_t) estimated from the
+//    data (a random-effects model); a pair that determines its unknowns well
+//    alone then keeps most of its own answer, a weak pair borrows from the
+//    others. tau is reported: how much the sensors disagree with a rigid
+//    cell. With `rigid_cell`, tau = 0: one X per X label and one Z per Z
+//    label bind every measurement exactly.
+//    Starts: the generalized `kronecker` below, and the per-pair solutions
+//    chained over a spanning tree of the graph (each unknown from its
+//    neighbour by averaging A X B^-1 or A^-1 Z B over their measurements);
+//    the lowest cost is kept.
+//  - `kronecker`: equation (10) stacked over all measurements with shared
+//    blocks (one 9 + 3 column block per unknown), solved by total least
+//    squares as for one pair (kronecker.h), rotations projected onto SO(3),
+//    translations re-solved.
+//  - Every other method solves one camera-target pair: with labelled input
+//    it is refused with a message that says to use ml or kronecker.
+//
+// Robust (`robust`): RANSAC per camera-target pair (robust.h) classifies
+// each measurement; the joint estimate is computed from the inliers.
+#ifndef AXZB_CALIBRATION_LABELLED_H_
+#define AXZB_CALIBRATION_LABELLED_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "axzb/calibration/calibrate.h"
+#include "axzb/core/labelled_problem.h"
+#include "axzb/core/status.h"
+#include "axzb/model/metrics.h"
+
+namespace axzb {
+
+// One camera-target pair of unknowns that shares measurements.
+struct GraphEdge {
+  int x = 0;
+  int z = 0;
+  int measurements = 0;
+};
+
+struct MeasurementGraph {
+  std::vector<GraphEdge> edges;
+  int components = 0;
+  std::vector<int> x_component, z_component;  // per label index
+};
+
+// The expected RMS errors of one unknown (uncertainty.h convention).
+struct UnknownUncertainty {
+  double rotation_deg = 0.0;
+  double translation = 0.0;
+};
+
+struct LabelledCalibrationReport : Outcome {
+  using Outcome::Outcome;
+
+  Method method = Method::kMl;
+  std::vector<Rigid3> X, Z;  // by x_labels, z_labels index
+  MeasurementGraph graph;
+  // Per unknown, and the joint covariance over (w, v) of X_0..X_{Kx-1},
+  // Z_0..Z_{Kz-1} (rotations in radians); empty when not computed.
+  std::vector<UnknownUncertainty> X_uncertainty, Z_uncertainty;
+  Eigen::MatrixXd covariance;
+  // Partial pooling: the estimated per-axis spread of the pairs' own X and
+  // Z about the shared ones (0 with rigid_cell).
+  double pooling_rotation_deg = 0.0;
+  double pooling_translation = 0.0;
+  bool rigid_cell = false;
+  // Every measurement's residual under the final estimate (its pair's own
+  // X and Z with pooling), input order.
+  std::vector<PairResidual> residuals;
+  std::optional<std::vector<bool>> inliers;
+  double solve_seconds = 0.0;
+  std::vector<std::string> warnings;
+};
+
+// Validates once (CheckLabelledProblem, the options), inverts conventions
+// (options.invert_A / invert_B), then solves (header). Uses options.method,
+// solver, robust, robust_options, repeat, invert_A, invert_B, rigid_cell.
+LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
+                                            const CalibrateOptions& options = {});
+
+}  // namespace axzb
+
+#endif  // AXZB_CALIBRATION_LABELLED_H_
