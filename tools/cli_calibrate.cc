@@ -22,6 +22,7 @@ struct CalibrateArgs {
 
 int RunCalibrate(const CalibrateArgs& args) {
   NamedCalibrateOptions named = args.named;
+  named.caller = Caller::kCli;
   if (!args.mpso_range_tx.empty()) named.mpso_range_tx = std::make_pair(args.mpso_range_tx[0], args.mpso_range_tx[1]);
   if (!args.mpso_range_tz.empty()) named.mpso_range_tz = std::make_pair(args.mpso_range_tz[0], args.mpso_range_tz[1]);
   const StatusOr<CalibrateOptions> options = ToCalibrateOptions(named);

@@ -296,6 +296,7 @@ void BindCalibrate(py::module_& m) {
          std::optional<std::pair<double, double>> mpso_range_tx,
          std::optional<std::pair<double, double>> mpso_range_tz) {
         NamedCalibrateOptions named;
+        named.caller = Caller::kPython;
         named.method = method;
         named.robust = robust;
         named.invert_A = invert_A;
@@ -373,6 +374,7 @@ determine X and Z.)doc");
       [](py::object A, py::object B, const std::string& method, py::object noise, int repeat) {
         const Problem problem = ToProblem(A, B, noise);
         NamedCalibrateOptions named;
+        named.caller = Caller::kPython;
         named.method = method;
         const CalibrateOptions options = ToOptions(named);
         std::vector<double> seconds(static_cast<size_t>(std::max(repeat, 1)));

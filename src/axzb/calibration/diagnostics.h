@@ -77,11 +77,22 @@
 //     valid problem (X and Z swapped) and goes unnoticed, as does an
 //     eye-to-hand setup read as eye-in-hand (problem.h). Needs at least 4
 //     pairs (3 pairs fit nearly anything): not computed below.
+//  7. Misreadings of the input, judged like rule 6 (kronecker's score with
+//     a repair applied to every pose of one side, below convention_ratio of
+//     the data as given; the best repair named, with the fix): rotation
+//     blocks transposed (a 3x3 written column by column); quaternions read
+//     in the wrong order ((x, y, z, w) taken as (w, x, y, z), or the other
+//     way round); the translations of A and of B in different length units
+//     (A's multiplied by 1000, 0.001, 100 or 0.01 fits better). Only when
+//     rule 6 does not fire.
 // Rule 3 needs a noise scale: without a given model it is skipped below
-// min_pairs pairs (residuals of so few pairs give none).
+// min_pairs pairs (residuals of so few pairs give none). C is evaluated at
+// DiagnosticsOptions::information_X/Z when set (Calibrate sets the
+// maximum-likelihood estimate): a wrong estimate then cannot hide weak data.
 #ifndef AXZB_CALIBRATION_DIAGNOSTICS_H_
 #define AXZB_CALIBRATION_DIAGNOSTICS_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,7 +101,9 @@
 #include "axzb/core/problem.h"
 #include "axzb/core/rigid3.h"
 #include "axzb/core/status.h"
+#include "axzb/core/option_names.h"
 #include "axzb/model/metrics.h"
+#include "axzb/model/observability.h"
 #include "axzb/solvers/kronecker.h"
 
 namespace axzb {
@@ -111,8 +124,19 @@ struct DiagnosticsOptions {
   double outlier_probability = 0.9999;
   double noise_ratio = 3.0;
   double convention_ratio = 0.1;
-  // For rule 6.
+  // For rules 6 and 7.
   KroneckerOptions kronecker;
+  // Options named in the advice in the caller's words (option_names.h).
+  Caller caller = Caller::kCpp;
+  // What counts as determined (model/observability.h): the result's
+  // `observability`, which Calibrate() turns into an error.
+  ObservabilityLimits limits;
+  // Where the information (rule 3, `observability`) is measured: at the
+  // estimate judged, under the diagnostics' noise model, unless these are
+  // set. Calibrate() sets the maximum-likelihood estimate and its noise
+  // model, so that a wrong estimate cannot hide weak data.
+  std::optional<Rigid3> information_X, information_Z;
+  std::optional<NoiseModel> information_noise;
 
   bool IsValid(std::string* error) const;
 };
@@ -132,6 +156,10 @@ struct ConventionScores {
   double as_given = 0.0;
   double invert_A = 0.0;
   double invert_B = 0.0;
+  // Rule 7's repairs by name ("transpose_A", "quaternion_B_w_last",
+  // "units_A_x1000", ...) and their scores (computed when rule 6 does not
+  // fire).
+  std::vector<std::pair<std::string, double>> misreadings;
 };
 
 struct Diagnostics {
@@ -148,6 +176,11 @@ struct Diagnostics {
   double information_condition = 0.0;
   RotationDetermination X;
   RotationDetermination Z;
+  // The directions of X and Z the used pairs leave undetermined under the
+  // noise model (AssessObservability, options.limits, the characteristic
+  // length as the scene's size), and why, from the motion (MotionReason).
+  Observability observability;
+  std::string undetermined_reason;
   // The noise model the whitening used, and where it came from.
   NoiseModel noise;
   bool noise_estimated = false;

@@ -32,7 +32,7 @@
 //    Z (the other parameters alone) is not reported.
 //  - Otherwise C = F^-1 and, per part, the largest standard deviation of
 //    its 3x3 marginal block against a limit: rotations max_rotation_sigma_deg
-//    (10 deg), translations max_translation_sigma (0.5) times the scene
+//    (30 deg), translations max_translation_sigma (0.5) times the scene
 //    length (the size of the cell, e.g. CharacteristicLength of the pairs).
 //    Beyond those the first-order covariance no longer describes the error
 //    (the cost is far from quadratic over the uncertain range), so the
@@ -82,7 +82,7 @@ std::string MotionReason(const MotionSummary& motion, const MotionOptions& optio
 enum class PosePart { kRotationX, kTranslationX, kRotationZ, kTranslationZ };
 
 struct ObservabilityLimits {
-  double max_rotation_sigma_deg = 10.0;
+  double max_rotation_sigma_deg = 30.0;
   double max_translation_sigma = 0.5;  // times the scene length
   bool IsValid(std::string* error) const;
 };
