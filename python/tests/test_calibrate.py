@@ -37,7 +37,12 @@ def test_every_method_equals_the_cli(cli, data, method):
     A, B = pairs_of(doc)
     r = axzb.calibrate(A, B, method=method, noise=doc["noise"])
     got = r.to_dict()
-    assert without(got, "solve_seconds") == without(expected, "solve_seconds")
+    assert without(got, "solve_seconds", "warnings") == without(expected, "solve_seconds", "warnings")
+    # The same warnings, each naming options in its caller's words
+    # (--method ml on the command line, method="ml" in Python).
+    assert [w.split("; use")[0] for w in got["warnings"]] == \
+        [w.split("; use")[0] for w in expected["warnings"]]
+    assert not any("--" in w for w in got["warnings"])
     assert r.method == method
     np.testing.assert_array_equal(r.X, np.array(expected["X"]))
     np.testing.assert_array_equal(r.Z, np.array(expected["Z"]))

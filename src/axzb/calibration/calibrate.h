@@ -18,7 +18,18 @@
 //  7. Diagnostics (diagnostics.h) are computed for every result, on the
 //     pairs it was computed from (the inliers of a robust solve), and their
 //     warnings appended to result.warnings.
-//  8. With `certify`, the certificate of global optimality of the chordal
+//  8. The data must determine X and Z: the information matrix of the used
+//     pairs at the maximum-likelihood estimate (the result itself for ml,
+//     else ml run on the same pairs), under the given or estimated noise
+//     model, judged by AssessObservability (model/observability.h,
+//     diagnostics.limits: a singular direction, or a standard deviation
+//     beyond 30 deg or half the scene's size). An undetermined direction is
+//     an error (kDegenerate) that names it and the motion's reason; never a
+//     result with a good-looking residual.
+//  9. A method other than ml whose X and Z lie beyond the chi-square(12)
+//     quantile kDisagreementProbability of the maximum-likelihood estimate
+//     in its information metric gets a warning that names ml instead.
+// 10. With `certify`, the certificate of global optimality of the chordal
 //     cost (certify/certificate.h), started from the method's X and Z, on
 //     the same pairs as the diagnostics, with the problem's noise model or
 //     the noise estimated at the method's solution. A certificate that
@@ -41,6 +52,10 @@
 #include "axzb/core/problem.h"
 
 namespace axzb {
+
+// Step 9's threshold: P(chi-square(12) <= d^2) for an answer that agrees
+// with the maximum-likelihood estimate.
+constexpr double kDisagreementProbability = 0.9999;
 
 struct CalibrateOptions {
   Method method = Method::kMl;
