@@ -101,6 +101,7 @@ Problem UsedPairs(const Problem& prepared, const CalibrationResult& result) {
 // when it is ml), with its noise model: what steps 8 and 9 judge by.
 struct Reference {
   bool ok = false;
+  Check failure;  // why ml failed, when it did
   Rigid3 X, Z;
   NoiseModel noise;
 };
@@ -115,7 +116,10 @@ Reference ReferenceOf(const Problem& used, const CalibrationResult& result, cons
     MlOptions ml_options = options.solver.ml;
     ml_options.compute_uncertainty = false;
     ml = internal::MlCore(used, ml_options);
-    if (!ml.ok()) return ref;
+    if (!ml.ok()) {
+      ref.failure = Failure(ml.status, ml.message);
+      return ref;
+    }
     ref.X = ml.X;
     ref.Z = ml.Z;
   }
@@ -179,6 +183,15 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
 
   const Problem used = UsedPairs(prepared, result);
   const Reference reference = ReferenceOf(used, result, options);
+  if (reference.failure.status == Status::kDegenerate) {
+    // The data, not the method, are at fault: said in the method's name.
+    const std::string& why = reference.failure.message;
+    const std::string ml_prefix = "ml: ";
+    result = Failure(Status::kDegenerate,
+                     std::string(MethodToString(options.method)) + ": " +
+                         (why.compare(0, ml_prefix.size(), ml_prefix) == 0 ? why.substr(ml_prefix.size()) : why));
+    return report;
+  }
   DiagnosticsOptions diagnostics = options.diagnostics;
   diagnostics.use = result.inliers.value_or(std::vector<bool>());
   diagnostics.inverted_A = options.invert_A;

@@ -25,7 +25,8 @@
 //     diagnostics.limits: a singular direction, or a standard deviation
 //     beyond 30 deg or half the scene's size). An undetermined direction is
 //     an error (kDegenerate) that names it and the motion's reason; never a
-//     result with a good-looking residual.
+//     result with a good-looking residual. When ml itself finds the data
+//     undetermined (ml.h), every method's result is that error.
 //  9. A method other than ml whose X and Z lie beyond the chi-square(12)
 //     quantile kDisagreementProbability of the maximum-likelihood estimate
 //     in its information metric gets a warning that names ml instead.

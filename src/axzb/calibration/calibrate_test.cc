@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "axzb/core/random.h"
+#include "axzb/core/so3.h"
 #include "axzb/model/metrics.h"
 #include "test_util.h"
 
@@ -58,6 +60,72 @@ TEST(Calibrate, ValidatesBeforeSolving) {
   o.repeat = 0;
   EXPECT_EQ(Calibrate(PaperData(5, NoiseCase::kNone).problem, o).result.status,
             Status::kInvalidOptions);
+}
+
+// Rotations about one axis only leave the translation of X along it (and
+// Z's with it) undetermined: an error naming the direction, never an ok
+// result with a small residual, whatever the method.
+TEST(Calibrate, UndeterminedXOrZIsAnErrorNamingTheDirection) {
+  Rng rng(12);
+  const Rigid3 start(ExpSO3(Eigen::Vector3d(0.4, -1.1, 0.7)), Eigen::Vector3d(500, 100, 300));
+  Problem one_axis;
+  const NoiseLevel sigma{0.05 * kRadPerDeg, 0.05};
+  for (int i = 0; i < 12; ++i) {
+    const Rigid3 turn(ExpSO3(Eigen::Vector3d(0, 0, rng.Uniform(-1.5, 1.5))),
+                      Eigen::Vector3d(rng.Uniform(-200, 200), rng.Uniform(-200, 200), 0));
+    const Rigid3 base_from_flange = turn * start;
+    const Rigid3 world_from_camera = PaperZ() * base_from_flange * PaperX().Inverse();
+    one_axis.pairs.push_back({Perturb(world_from_camera, sigma, NoiseDistribution::kGaussian, rng),
+                              Perturb(base_from_flange, sigma, NoiseDistribution::kGaussian, rng)});
+  }
+  one_axis.noise = NoiseModel{sigma, sigma};
+  for (Method m : {Method::kMl, Method::kKronecker, Method::kShah, Method::kDornaikaLm}) {
+    CalibrateOptions o;
+    o.method = m;
+    const CalibrationReport r = Calibrate(one_axis, o);
+    EXPECT_EQ(r.result.status, Status::kDegenerate) << MethodToString(m) << ": " << r.result.message;
+    EXPECT_NE(r.result.message.find(" is not determined"), std::string::npos) << r.result.message;
+    EXPECT_NE(r.result.message.find("about nearly one axis"), std::string::npos) << r.result.message;
+  }
+  // The same robot with a second axis of rotation is determined.
+  Problem two_axes = one_axis;
+  for (int i = 0; i < 4; ++i) {
+    const Rigid3 tilt(ExpSO3(Eigen::Vector3d(rng.Uniform(-0.6, 0.6), rng.Uniform(-0.6, 0.6), 0)),
+                      Eigen::Vector3d::Zero());
+    const Rigid3 base_from_flange = tilt * start;
+    two_axes.pairs.push_back({PaperZ() * base_from_flange * PaperX().Inverse(), base_from_flange});
+  }
+  const CalibrationReport ok = Calibrate(two_axes);
+  EXPECT_TRUE(ok.result.ok()) << ok.result.message;
+}
+
+// A method that ignores the noise model and lands far from the maximum-
+// likelihood estimate says so and names ml; ml and noise-free data do not.
+TEST(Calibrate, AMethodFarFromMlWarnsAndNamesMl) {
+  const Simulation sim = PaperData(10, NoiseCase::kOnBoth, 3);
+  const auto warns = [](const CalibrationReport& r) {
+    for (const std::string& w : r.result.warnings) {
+      if (w.find("from the maximum-likelihood estimate") != std::string::npos) return true;
+    }
+    return false;
+  };
+  int far = 0;
+  for (Method m : {Method::kKronecker, Method::kShah, Method::kZhuang, Method::kLi, Method::kDornaika}) {
+    CalibrateOptions o;
+    o.method = m;
+    const CalibrationReport r = Calibrate(sim.problem, o);
+    ASSERT_TRUE(r.result.ok()) << r.result.message;
+    far += warns(r);
+    for (const std::string& w : r.result.warnings) {
+      if (w.find("from the maximum-likelihood estimate") != std::string::npos) {
+        EXPECT_NE(w.find("ml"), std::string::npos) << w;
+      }
+    }
+    o.method = m;
+    EXPECT_FALSE(warns(Calibrate(PaperData(10, NoiseCase::kNone, 3).problem, o))) << MethodToString(m);
+  }
+  EXPECT_GE(far, 1);
+  EXPECT_FALSE(warns(Calibrate(sim.problem)));
 }
 
 // Repeating the solve (for timing) changes nothing in the result.

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "axzb/calibration/calibrate.h"
@@ -200,11 +201,18 @@ TEST(Diagnostics, InvertedConventionIsDetected) {
     p.A = p.A.Inverse();
     p.B = p.B.Inverse();
   }
+  DiagnosticsOptions cli;
+  cli.caller = Caller::kCli;
   for (const Problem* p : {&inverted_A, &inverted_B}) {
-    const Diagnostics d = Diagnose(*p);
+    const Diagnostics d = Diagnose(*p, cli);
     EXPECT_TRUE(Has(d, "the A_i or the B_i look inverted")) << Joined(d.warnings);
     EXPECT_TRUE(Has(d, "try --invert-A")) << Joined(d.warnings);
     EXPECT_TRUE(Has(d, "try --invert-B")) << Joined(d.warnings);
+    // The advice in the words of the interface the user called.
+    EXPECT_TRUE(Has(Diagnose(*p), "try invert_A = true")) << Joined(Diagnose(*p).warnings);
+    DiagnosticsOptions python;
+    python.caller = Caller::kPython;
+    EXPECT_TRUE(Has(Diagnose(*p, python), "try invert_B=True"));
     EXPECT_LT(std::min(d.convention.invert_A, d.convention.invert_B), 0.1 * d.convention.as_given);
   }
   // Either inversion fixes the data: one gives X and Z, the other swaps them.
@@ -216,13 +224,47 @@ TEST(Diagnostics, InvertedConventionIsDetected) {
   ASSERT_TRUE(fixed_by_B.ok());
   EXPECT_LT(testing::RotationErrorDeg(fixed_by_B.X, sim.Z_true), 1.0);
   EXPECT_LT(testing::RotationErrorDeg(fixed_by_B.Z, sim.X_true), 1.0);
-  DiagnosticsOptions already;
+  DiagnosticsOptions already = cli;
   already.inverted_A = true;
   EXPECT_TRUE(Has(Diagnose(inverted_A, already), "drop --invert-A"));
   // Both inverted is a valid problem (X and Z swapped): undetectable.
   const Diagnostics both = Diagnose(inverted_both);
   EXPECT_FALSE(Has(both, "look inverted")) << Joined(both.warnings);
   EXPECT_TRUE(both.warnings.empty()) << Joined(both.warnings);
+}
+
+// Rule 7: the input read wrongly on one side is named, with the fix, and
+// data read rightly are not accused.
+TEST(Diagnostics, MisreadInputIsNamedWithTheFix) {
+  const Simulation sim = PaperData(15, NoiseCase::kOnBoth, 21);
+  const auto diagnose = [](const Problem& p) {
+    const CalibrationResult fit = Solve(Method::kKronecker, p);
+    const StatusOr<Diagnostics> d = ComputeDiagnostics(p, fit.X, fit.Z);
+    EXPECT_TRUE(d.ok()) << d.check.message;
+    return d.value;
+  };
+  Problem transposed = sim.problem, w_last = sim.problem, units = sim.problem;
+  for (PosePair& p : transposed.pairs) p.B.rotation.transposeInPlace();
+  for (PosePair& p : w_last.pairs) {
+    // A file of (x, y, z, w) read as (w, x, y, z).
+    const Eigen::Quaterniond q(p.A.rotation);
+    p.A.rotation = Eigen::Quaterniond(q.x(), q.y(), q.z(), q.w()).normalized().toRotationMatrix();
+  }
+  for (PosePair& p : units.pairs) p.A.translation *= 0.001;  // A in metres, B in millimetres
+  const Diagnostics t = diagnose(transposed), q = diagnose(w_last), u = diagnose(units);
+  EXPECT_TRUE(Has(t, "rotation blocks of the B_i look transposed")) << Joined(t.warnings);
+  EXPECT_TRUE(Has(q, "rotations of the A_i look like quaternions read in the wrong order"))
+      << Joined(q.warnings);
+  EXPECT_TRUE(Has(u, "different length units")) << Joined(u.warnings);
+  EXPECT_FALSE(Has(t, "quaternions") || Has(t, "length units")) << Joined(t.warnings);
+  EXPECT_FALSE(Has(u, "transposed") || Has(u, "quaternions")) << Joined(u.warnings);
+  const Diagnostics clean = diagnose(sim.problem);
+  EXPECT_FALSE(Has(clean, "transposed") || Has(clean, "quaternions") || Has(clean, "length units"))
+      << Joined(clean.warnings);
+  // The repair named is the one that fits: applying it restores the data.
+  Problem repaired = units;
+  for (PosePair& p : repaired.pairs) p.A.translation *= 1000.0;
+  EXPECT_FALSE(Has(diagnose(repaired), "length units"));
 }
 
 TEST(Diagnostics, RejectsBadInputAndOptions) {

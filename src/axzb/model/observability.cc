@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "axzb/core/so3.h"
+#include "axzb/model/uncertainty.h"
 #include "axzb/numerics/information.h"
 
 namespace axzb {
@@ -217,6 +218,17 @@ std::string DescribeUndetermined(const UndeterminedDirection& direction, double 
   }
   if (!reason.empty()) text += ": " + reason;
   return text;
+}
+
+Check CheckDetermined(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
+                      const NoiseModel& noise, const ObservabilityLimits& limits, const PoseFrames& frames) {
+  const double scene_length = CharacteristicLength(pairs);
+  const Observability o = AssessObservability(InformationMatrix(pairs, X, Z, noise), scene_length, limits);
+  if (o.determined()) return Check::Ok();
+  std::vector<Eigen::Matrix3d> flange_rotations;
+  for (const PosePair& pair : pairs) flange_rotations.push_back(pair.B.rotation);
+  return Failure(Status::kDegenerate, DescribeUndetermined(o.undetermined.front(), scene_length, frames,
+                                                           MotionReason(SummarizeMotion(flange_rotations))));
 }
 
 }  // namespace axzb

@@ -45,6 +45,9 @@
 
 #include <Eigen/Core>
 
+#include "axzb/core/problem.h"
+#include "axzb/core/status.h"
+
 namespace axzb {
 
 // The motion of a set of station rotations (header).
@@ -122,6 +125,16 @@ struct PoseFrames {
 // (MotionReason), when not empty, follows after ": ".
 std::string DescribeUndetermined(const UndeterminedDirection& direction, double scene_length,
                                  const PoseFrames& frames = {}, const std::string& reason = "");
+
+// Whether `pairs` determine X and Z near (X, Z) under `noise`: the
+// information matrix of the noise model (InformationMatrix, uncertainty.h)
+// judged by AssessObservability on CharacteristicLength(pairs). Ok, or
+// kDegenerate with DescribeUndetermined of the worst direction and the
+// MotionReason of the B_i's rotations. The pairs, X, Z and noise must be
+// valid (the caller's entry point checks them).
+Check CheckDetermined(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
+                      const NoiseModel& noise, const ObservabilityLimits& limits = {},
+                      const PoseFrames& frames = {});
 
 }  // namespace axzb
 

@@ -11,6 +11,7 @@
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/noise.h"
+#include "axzb/model/observability.h"
 #include "axzb/model/residual.h"
 #include "axzb/model/uncertainty.h"
 #include "axzb/numerics/information.h"
@@ -244,6 +245,11 @@ Solution<MlSummary> Refine(const Problem& problem, const std::vector<Start>& sta
   const Fit& fit = fits[best];
   const internal::MlMinimization& m = fit.minimization;
   if (!m.converged) {
+    // A cost that keeps falling along a direction the data do not fix is
+    // named as such.
+    const Check determined =
+        CheckDetermined(problem.pairs, m.state.unknowns.X[0], m.state.unknowns.Z[0], fit.model);
+    if (!determined.ok()) return Failure(Status::kDegenerate, "ml: " + determined.message);
     char message[240];
     std::snprintf(message, sizeof(message),
                   "ml: did not reach a minimum in %d iterations (the cost would still fall by %.3g "

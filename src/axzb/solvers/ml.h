@@ -25,7 +25,9 @@
 // Convergence is verified: Levenberg-Marquardt accepts only steps that lower
 // the cost, and at the end the Newton decrement (the decrease a full Newton
 // step would still give) must be below 1e-10 (1 + cost). A result that is not
-// at a minimum is an error (kNoConvergence), never an ok status.
+// at a minimum is an error, never an ok status: kDegenerate naming the
+// direction when the data do not determine X and Z where it stopped
+// (CheckDetermined, model/observability.h), else kNoConvergence.
 //
 // Without a noise model (absent or all zero: GivenNoise, model/noise.h) the
 // noise is estimated from the residuals (EstimateNoise: the rotation noise of
