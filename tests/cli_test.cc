@@ -728,7 +728,7 @@ TEST(Cli, UpdateAddsStationsLikeABatchCalibration) {
 // --certify adds CONTRACT.md's "certificate": the shape, a bound below the
 // objective, a proper X and Z, certified only within the relative gap.
 TEST(Cli, CertifyAddsTheCertificate) {
-  const CliRun sim = Axzb("simulate --case 4 --stations 5 --seed 3 --noise gaussian --rotation-sigma-deg 20",
+  const CliRun sim = Axzb("simulate --case 4 --stations 5 --seed 3 --noise gaussian --rotation-sigma-deg 10",
                           "certify_sim");
   ASSERT_EQ(sim.status, 0) << sim.err;
   const std::string input = WriteFile("certify_sim.json", sim.out);

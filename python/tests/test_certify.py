@@ -13,7 +13,7 @@ from conftest import pairs_of
 @pytest.fixture(scope="module")
 def hard():
     """Few stations, large rotation noise: C has local minima."""
-    return axzb.simulate(case=4, stations=3, seed=3, noise="gaussian", rotation_sigma_deg=20).to_dict()
+    return axzb.simulate(case=4, stations=3, seed=3, noise="gaussian", rotation_sigma_deg=10).to_dict()
 
 
 def _rotation_about(axis, angle):

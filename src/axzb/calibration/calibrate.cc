@@ -129,13 +129,15 @@ Reference ReferenceOf(const Problem& used, const CalibrationResult& result, cons
   return ref;
 }
 
-// Step 8: a direction of X or Z the data leave undetermined is an error.
-Check RequireDetermined(const Problem& used, const Diagnostics& diagnostics) {
-  const Observability& o = diagnostics.observability;
-  if (o.determined()) return Check::Ok();
-  return Failure(Status::kDegenerate,
-                 DescribeUndetermined(o.undetermined.front(), CharacteristicLength(used.pairs), PoseFrames(),
-                                      diagnostics.undetermined_reason));
+// Step 8: a direction of X or Z the data leave undetermined is an error,
+// judged at the maximum-likelihood estimate when there is one.
+Check RequireDetermined(const Problem& used, const Reference& ref, const CalibrationResult& result,
+                        const Diagnostics& diagnostics, const CalibrateOptions& options) {
+  const Check check = ref.ok ? CheckDetermined(used.pairs, ref.X, ref.Z, ref.noise, options.diagnostics.limits)
+                             : CheckDetermined(used.pairs, result.X, result.Z, diagnostics.noise,
+                                               options.diagnostics.limits);
+  if (check.ok()) return check;
+  return Failure(Status::kDegenerate, std::string(MethodToString(options.method)) + ": " + check.message);
 }
 
 // Step 9: a method whose answer lies far outside the maximum-likelihood
@@ -205,7 +207,8 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
   report.diagnostics = internal::DiagnosticsCore(prepared, result.X, result.Z, diagnostics);
   result.warnings.insert(result.warnings.end(), report.diagnostics.warnings.begin(),
                          report.diagnostics.warnings.end());
-  if (const Check determined = RequireDetermined(used, report.diagnostics); !determined.ok()) {
+  if (const Check determined = RequireDetermined(used, reference, result, report.diagnostics, options);
+      !determined.ok()) {
     result = determined;
     return report;
   }

@@ -84,8 +84,8 @@ TEST(Calibrate, UndeterminedXOrZIsAnErrorNamingTheDirection) {
     o.method = m;
     const CalibrationReport r = Calibrate(one_axis, o);
     EXPECT_EQ(r.result.status, Status::kDegenerate) << MethodToString(m) << ": " << r.result.message;
-    EXPECT_NE(r.result.message.find(" is not determined"), std::string::npos) << r.result.message;
-    EXPECT_NE(r.result.message.find("about nearly one axis"), std::string::npos) << r.result.message;
+    EXPECT_NE(r.result.message.find("not determined"), std::string::npos) << r.result.message;
+    EXPECT_NE(r.result.message.find("one axis"), std::string::npos) << r.result.message;
   }
   // The same robot with a second axis of rotation is determined.
   Problem two_axes = one_axis;

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "axzb/core/so3.h"
+#include "axzb/core/validate.h"
 #include "axzb/model/uncertainty.h"
 #include "axzb/numerics/information.h"
 
@@ -220,8 +221,44 @@ std::string DescribeUndetermined(const UndeterminedDirection& direction, double 
   return text;
 }
 
+namespace {
+
+// The motion test of CheckDetermined (header): the singular values of
+// the relative rotation vectors of one side against the level that noise
+// alone reaches.
+Check MotionBeyondNoise(const std::vector<PosePair>& pairs, const NoiseModel& noise) {
+  for (bool use_A : {false, true}) {
+    const double sigma = use_A ? noise.A.rotation_rad : noise.B.rotation_rad;
+    const double level = kMotionNoiseSigmas * sigma * std::sqrt(2.0 * (static_cast<double>(pairs.size()) - 1.0));
+    const Eigen::Vector3d s = RelativeRotationSpread(pairs, use_A);
+    const char* side = use_A ? "A" : "B";
+    char figures[200];
+    if (s(0) <= level) {
+      std::snprintf(figures, sizeof(figures),
+                    "the %s_i do not rotate beyond their noise (singular value %.3g deg of their relative "
+                    "rotation vectors, noise alone gives up to %.3g deg): X and Z are not determined; "
+                    "rotate the robot between stations",
+                    side, kDegPerRad * s(0), kDegPerRad * level);
+      return Failure(Status::kDegenerate, figures);
+    }
+    if (s(1) <= level) {
+      std::snprintf(figures, sizeof(figures),
+                    "the %s_i rotate about one axis within their noise (second singular value %.3g deg of "
+                    "their relative rotation vectors, noise alone gives up to %.3g deg): ",
+                    side, kDegPerRad * s(1), kDegPerRad * level);
+      return Failure(Status::kDegenerate, std::string(figures) +
+                                              "the translations of X and Z along it are not determined; "
+                                              "rotate the robot about a second axis");
+    }
+  }
+  return Check::Ok();
+}
+
+}  // namespace
+
 Check CheckDetermined(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
                       const NoiseModel& noise, const ObservabilityLimits& limits, const PoseFrames& frames) {
+  if (const Check motion = MotionBeyondNoise(pairs, noise); !motion.ok()) return motion;
   const double scene_length = CharacteristicLength(pairs);
   const Observability o = AssessObservability(InformationMatrix(pairs, X, Z, noise), scene_length, limits);
   if (o.determined()) return Check::Ok();

@@ -126,12 +126,21 @@ struct PoseFrames {
 std::string DescribeUndetermined(const UndeterminedDirection& direction, double scene_length,
                                  const PoseFrames& frames = {}, const std::string& reason = "");
 
-// Whether `pairs` determine X and Z near (X, Z) under `noise`: the
-// information matrix of the noise model (InformationMatrix, uncertainty.h)
-// judged by AssessObservability on CharacteristicLength(pairs). Ok, or
-// kDegenerate with DescribeUndetermined of the worst direction and the
-// MotionReason of the B_i's rotations. The pairs, X, Z and noise must be
+// Whether `pairs` determine X and Z near (X, Z) under `noise`. First the
+// motion against the noise: with s1 >= s2 the singular values of the
+// relative rotation vectors Log(R_0^T R_i) of the A_i, and of the B_i
+// (RelativeRotationSpread, core/validate.h), pure noise of sigma rad per
+// axis gives about sigma sqrt(2 (n - 1)); s1 within kMotionNoiseSigmas
+// times that is no rotation, s2 within it rotation about one axis, and
+// either leaves X and Z undetermined whatever the information matrix says
+// (its weak directions are then set by the noise, and its first-order
+// covariance no longer describes the error). Then the information matrix
+// of the noise model (InformationMatrix, uncertainty.h) judged by
+// AssessObservability on CharacteristicLength(pairs). Ok, or kDegenerate
+// naming what is not determined and why (DescribeUndetermined with the
+// MotionReason of the B_i's rotations). The pairs, X, Z and noise must be
 // valid (the caller's entry point checks them).
+constexpr double kMotionNoiseSigmas = 3.0;
 Check CheckDetermined(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
                       const NoiseModel& noise, const ObservabilityLimits& limits = {},
                       const PoseFrames& frames = {});
