@@ -19,7 +19,7 @@ std::vector<SummaryField> RobustSummary::Fields() const {
                                       {"robust_outliers", static_cast<double>(outliers)},
                                       {"robust_samples", static_cast<double>(samples)},
                                       {"robust_rounds", static_cast<double>(rounds)},
-                                      {"robust_threshold", threshold},
+                                      {"robust_threshold", threshold}, {"robust_scale", scale},
                                       {"robust_noise_estimated", noise_estimated ? 1.0 : 0.0}};
   if (noise_estimated) {
     fields.push_back({"robust_rotation_sigma_deg", rotation_sigma_deg});

@@ -44,7 +44,8 @@ struct RobustSummary {
   int outliers = 0;
   int samples = 0;         // RANSAC samples drawn
   int rounds = 0;          // fit-and-classify rounds
-  double threshold = 0.0;  // on d_i^2, chi-square with 6 degrees of freedom
+  double threshold = 0.0;  // on d_i^2: the chi-square-6 quantile times scale
+  double scale = 1.0;      // of the residuals under the consensus (robust.h)
   bool noise_estimated = false;
   // The estimated isotropic noise on A, when noise_estimated.
   double rotation_sigma_deg = 0.0;

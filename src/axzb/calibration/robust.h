@@ -22,16 +22,33 @@
 //
 // Algorithm.
 //  1. Hypotheses: `kronecker` (the closed form, microseconds) on 3 pairs
-//     drawn without repetition from a seeded Rng (random.h); samples whose
-//     motion is degenerate are skipped (they still count as samples).
+//     drawn without repetition from a seeded Rng (random.h). A sample must
+//     determine X and Z (the degeneracy test of DEGENSAC, Chum, Werner,
+//     Matas 2005, for this problem): the rotations r_i = Log(R_B0^T R_Bi) of
+//     its stations relative to the first must include one of at least
+//     theta = min_sample_rotation_deg and another of at least theta whose
+//     axis lies at least phi = min_sample_axis_deg from the first's. X and
+//     Z need two relative rotations about non-parallel axes (Shiu and
+//     Ahmad 1989; Zhuang et al. 1994); a smaller angle leaves the axis to
+//     the noise, and the hypothesis from such a sample agrees with every
+//     station that shares its orientations whatever its X and Z. theta and
+//     phi are at most half of what the whole data offer (the same measure
+//     on every station), so that data with little motion still get
+//     samples. Samples that fail are skipped (they count as samples).
 //  2. Score: with a noise model, MSAC, sum_i min(d_i^2, q); without one, the
 //     least-median-of-squares criterion extended to two units: the product
 //     of the median rotation residual and the median translation residual
 //     (the volume of the robust residual ellipsoid; unchanged in ranking by
-//     the length unit).
+//     the length unit). A hypothesis whose inliers fail the test of step 1
+//     cannot become the best (a degenerate consensus, e.g. the stations of
+//     one orientation, never wins).
 //  3. Local optimization (LO-RANSAC): a new best hypothesis is refined by
 //     `kronecker` on its inliers, up to `local_steps` times while the score
 //     improves (a 3-pair fit is far noisier than the inliers' fit).
+//     After sampling, the plain maximum-likelihood fit on every pair is
+//     scored the same way and replaces the best when it explains at least
+//     as many pairs: the robust path never drops pairs that a non-robust
+//     fit explains within the noise.
 //  4. Adaptive stop: after N samples with N >= min_samples and
 //     (1 - P)^N <= 1 - confidence, P = C(k,3) / C(n,3) the probability that a
 //     sample is all inliers for the k inliers of the best hypothesis;
@@ -40,7 +57,13 @@
 //     the robust `loss` on the whitened residuals (a Huber loss down-weights
 //     the few borderline pairs that pass the test).
 //  6. Classification of every pair with that fit (noise model given, or
-//     re-estimated from the inliers); when it differs from the set that was
+//     re-estimated from the inliers), against q times the scale c of the
+//     residuals under the consensus's fit: c = max(1, median of d_i^2 over
+//     every pair / the median of a chi-square-6), 1 when the noise model
+//     holds, larger when real residuals are wider than the model says (the
+//     given model is a floor: the judgement is never stricter than it; the
+//     median breaks down, as without a model, when more than half the
+//     pairs are outliers); when it differs from the set that was
 //     fitted, steps 5-6 run again, at most `refit_rounds` times. The
 //     classification is thus the same whatever the method: it judges the
 //     data with the most accurate estimate, not the method's accuracy.
@@ -84,6 +107,9 @@ struct RobustOptions {
   double confidence = 0.9999;
   int min_samples = 50;
   int max_samples = 1000;
+  // The motion a minimal sample must have (step 1), at most half the data's.
+  double min_sample_rotation_deg = 2.0;
+  double min_sample_axis_deg = 5.0;
   // Refinements of a new best hypothesis on its inliers (step 3).
   int local_steps = 3;
   // Fit-and-classify rounds at most (step 6).

@@ -1,0 +1,165 @@
+// Property tests of the promise that a result with an ok status is right:
+// on station sets like the field's (simulation/field.h: repeated
+// orientations, a few degrees of spread, noise on the robot side, metres),
+// Calibrate either fails with an error or returns X and Z within 5 standard
+// deviations (its own uncertainty) of the truth; plain and robust alike.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "axzb/calibration/calibrate.h"
+#include "axzb/core/random.h"
+#include "axzb/model/metrics.h"
+#include "axzb/simulation/field.h"
+#include "axzb/simulation/outliers.h"
+
+namespace axzb {
+namespace {
+
+// The largest error of the 12 parameters in units of their standard
+// deviations (the result's uncertainty); infinity without one.
+double WorstSigmas(const CalibrationResult& r, const Simulation& sim) {
+  if (!r.uncertainty) return INFINITY;
+  const Eigen::Matrix<double, 12, 1> e = ErrorVector(r.X, r.Z, sim.X_true, sim.Z_true);
+  double worst = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    worst = std::max(worst, std::abs(e(k)) / std::sqrt(r.uncertainty->covariance(k, k)));
+  }
+  return worst;
+}
+
+// A half of the stations: every repeated one (the first `repeated`) and
+// others drawn at random to make `size`.
+Problem Half(const Problem& full, int repeated, int size, Rng& rng) {
+  Problem half;
+  half.noise = full.noise;
+  std::vector<int> others;
+  for (int i = repeated; i < static_cast<int>(full.pairs.size()); ++i) others.push_back(i);
+  for (int i = 0; i < repeated; ++i) half.pairs.push_back(full.pairs[i]);
+  while (static_cast<int>(half.pairs.size()) < size && !others.empty()) {
+    const size_t k = std::min(others.size() - 1, static_cast<size_t>(rng.Uniform() * others.size()));
+    half.pairs.push_back(full.pairs[others[k]]);
+    others.erase(others.begin() + static_cast<long>(k));
+  }
+  return half;
+}
+
+struct Tally {
+  int ok = 0, failed = 0;
+};
+
+void Judge(const Problem& p, const Simulation& sim, bool robust, const std::string& what, Tally* tally) {
+  CalibrateOptions o;
+  o.robust = robust;
+  const CalibrationReport r = Calibrate(p, o);
+  if (!r.result.ok()) {
+    ++tally->failed;
+    EXPECT_FALSE(r.result.message.empty()) << what;
+    EXPECT_EQ(r.result.message.find('\n'), std::string::npos) << what << ": " << r.result.message;
+    return;
+  }
+  ++tally->ok;
+  EXPECT_LE(WorstSigmas(r.result, sim), 5.0)
+      << what << (robust ? " robust" : " plain") << "; sigmas "
+      << r.result.uncertainty->covariance.diagonal().cwiseSqrt().transpose() << "; errors "
+      << ErrorVector(r.result.X, r.result.Z, sim.X_true, sim.Z_true).transpose();
+}
+
+// Halves of hand-collected sets where 6 of 19 stations share one flange
+// orientation (the robot only translated between them), as the image-level
+// failure of the field was built.
+TEST(Trust, HalvesWithRepeatedOrientationsAreRightOrAnError) {
+  Tally tally;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    FieldOptions f;
+    // Half the sets also turn about parallel axes only (one joint): X and
+    // Z are then not determined, whatever the residual says.
+    if (seed % 2 == 0) f.motion = FieldMotion::kParallelAxes;
+    f.num_stations = 19;
+    f.repeated_fraction = 6.0 / 19.0;
+    f.repeated_orientations = 1;
+    f.rotation_spread_deg = 15.0;
+    f.noise = NoiseModel{{0.05 * kRadPerDeg, 0.0005}, {0.05 * kRadPerDeg, 0.0005}};
+    f.seed = seed;
+    const Simulation sim = SimulateField(f);
+    Rng rng(seed);
+    for (int half = 0; half < 3; ++half) {
+      const Problem p = Half(sim.problem, 6, 10, rng);
+      const std::string what = "seed " + std::to_string(seed) + " half " + std::to_string(half);
+      Judge(p, sim, false, what, &tally);
+      Judge(p, sim, true, what, &tally);
+    }
+  }
+  // The property is not met by failing: the sets of general motion succeed.
+  EXPECT_GE(tally.ok, 8) << tally.ok << " ok, " << tally.failed << " failed";
+}
+
+// The field's families: few degrees of spread, parallel axes, noise on B
+// only, metres; with and without a noise model, with a gross outlier for
+// the robust path.
+TEST(Trust, FieldFamiliesAreRightOrAnError) {
+  Tally tally;
+  int family = 0;
+  for (FieldMotion motion : {FieldMotion::kSpread, FieldMotion::kParallelAxes}) {
+    for (double spread : {3.0, 20.0}) {
+      for (bool with_model : {true, false}) {
+        for (uint64_t seed = 1; seed <= 3; ++seed) {
+          FieldOptions f;
+          f.num_stations = 15;
+          f.motion = motion;
+          f.rotation_spread_deg = spread;
+          f.noise = NoiseModel{{0.0, 0.0}, {0.1 * kRadPerDeg, 0.001}};
+          f.attach_noise_model = with_model;
+          f.seed = 100 * static_cast<uint64_t>(++family) + seed;
+          const Simulation sim = SimulateField(f);
+          const std::string what = "family " + std::to_string(family) + " seed " + std::to_string(seed);
+          Judge(sim.problem, sim, false, what, &tally);
+          OutlierOptions o;
+          o.fraction = 0.1;
+          o.min_translation = 0.05;  // metres
+          o.max_translation = 0.5;
+          o.seed = seed;
+          Judge(AddGrossOutliers(sim.problem, o).problem, sim, true, what + " outlier", &tally);
+        }
+      }
+    }
+  }
+  EXPECT_GE(tally.ok, tally.failed) << tally.ok << " ok, " << tally.failed << " failed";
+}
+
+// A noise model three times too small: the robust path scales its
+// threshold to the residuals of the consensus and keeps the clean stations
+// that the plain fit explains, while a gross outlier is still left out.
+TEST(Trust, RobustKeepsWhatThePlainFitExplains) {
+  FieldOptions f;
+  f.num_stations = 20;
+  f.rotation_spread_deg = 30.0;
+  f.noise = NoiseModel{{0.0, 0.0}, {0.3 * kRadPerDeg, 0.003}};
+  f.seed = 7;
+  const Simulation sim = SimulateField(f);
+  Problem optimistic = sim.problem;
+  optimistic.noise = NoiseModel{{0.0, 0.0}, {0.1 * kRadPerDeg, 0.001}};
+  CalibrateOptions o;
+  o.robust = true;
+  const CalibrationReport clean = Calibrate(optimistic, o);
+  ASSERT_TRUE(clean.result.ok()) << clean.result.message;
+  EXPECT_GE(clean.result.robust->inliers, 19);
+  EXPECT_GT(clean.result.robust->scale, 3.0);
+  OutlierOptions outliers;
+  outliers.fraction = 0.1;
+  outliers.min_translation = 0.05;  // metres
+  outliers.max_translation = 0.5;
+  outliers.seed = 2;
+  const ContaminatedProblem c = AddGrossOutliers(optimistic, outliers);
+  const CalibrationReport dirty = Calibrate(c.problem, o);
+  ASSERT_TRUE(dirty.result.ok()) << dirty.result.message;
+  for (size_t i = 0; i < c.is_outlier.size(); ++i) {
+    if (c.is_outlier[i]) EXPECT_FALSE((*dirty.result.inliers)[i]) << "pairs[" << i << "]";
+  }
+  EXPECT_GE(dirty.result.robust->inliers, 17);
+}
+
+}  // namespace
+}  // namespace axzb
