@@ -369,6 +369,18 @@ LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
                        "' solves one camera-target pair; with labelled unknowns use " +
                        OptionWithValue("method", "ml", options.caller));
   }
+  for (const auto& [asked, name] : {std::pair{options.robust, "robust"}, std::pair{options.certify, "certify"}}) {
+    if (asked) {
+      return Failure(Status::kInvalidOptions, FlagName(name, options.caller) +
+                                                  " is not available with labelled unknowns (x, z labels): "
+                                                  "solve without it");
+    }
+  }
+  if (options.repeat != 1) {
+    return Failure(Status::kInvalidOptions,
+                   OptionWithValue("repeat", std::to_string(options.repeat), options.caller, false) +
+                       " is not available with labelled unknowns (x, z labels): solve once");
+  }
   const auto begin = std::chrono::steady_clock::now();
   const Prepared p = Prepare(problem, options);
   const MeasurementGraph graph = GraphOf(p);

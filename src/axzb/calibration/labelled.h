@@ -11,33 +11,24 @@
 // the pose level).
 //
 // Methods:
-//  - `ml` (default): the maximum-likelihood estimate of every unknown at
-//    once (solvers/ml.h, internal/ml_objective.h), with the noise model of
-//    each measurement (its labels' per-label levels, else the default;
+//  - `ml` (the only one): the maximum-likelihood estimate of every unknown
+//    at once (solvers/ml.h, internal/ml_objective.h), with the noise model
+//    of each measurement (its labels' per-label levels, else the default;
 //    without any model, each camera-target pair's noise estimated from its
-//    residuals). Partial pooling (the default; not with `rigid_cell`): real
-//    cells are not exactly rigid across sensors (time offsets, per-camera
-//    detection biases, mounts that flex), so each camera-target pair p sees
-//    X_x (+) dX_p and Z_z (+) dZ_p, its own deviations, under a zero-mean
-//    Gaussian prior of per-axis deviations (tau_r, tau_t) estimated from the
-//    data (a random-effects model); a pair that determines its unknowns well
-//    alone then keeps most of its own answer, a weak pair borrows from the
-//    others. tau is reported: how much the sensors disagree with a rigid
-//    cell. With `rigid_cell`, tau = 0: one X per X label and one Z per Z
-//    label bind every measurement exactly.
-//    Starts: the generalized `kronecker` below, and the per-pair solutions
-//    chained over a spanning tree of the graph (each unknown from its
-//    neighbour by averaging A X B^-1 or A^-1 Z B over their measurements);
-//    the lowest cost is kept.
-//  - `kronecker`: equation (10) stacked over all measurements with shared
-//    blocks (one 9 + 3 column block per unknown), solved by total least
-//    squares as for one pair (kronecker.h), rotations projected onto SO(3),
-//    translations re-solved.
+//    residuals), under the strict model: one X per X label and one Z per Z
+//    label bind every measurement exactly (`rigid_cell` in the report is
+//    true, and the pooling spreads are 0). Partial pooling (each
+//    camera-target pair's own X and Z deviating from the shared ones under a
+//    zero-mean prior whose scale the data estimate) is not implemented.
+//    Start: per component of the graph, `kronecker` (kronecker.h) on the
+//    camera-target pair with most measurements that determines its X and Z
+//    alone, then every unknown next to a known one by averaging A X B^-1 or
+//    A^-1 Z B over their measurements (a spanning tree of the graph).
 //  - Every other method solves one camera-target pair: with labelled input
-//    it is refused with a message that says to use ml or kronecker.
+//    it is refused with a message that says to use ml.
 //
-// Robust (`robust`): RANSAC per camera-target pair (robust.h) classifies
-// each measurement; the joint estimate is computed from the inliers.
+// Not available with labelled input, and refused with a message naming the
+// option: `robust`, `certify`, `repeat` other than 1.
 #ifndef AXZB_CALIBRATION_LABELLED_H_
 #define AXZB_CALIBRATION_LABELLED_H_
 
@@ -98,7 +89,8 @@ struct LabelledCalibrationReport : Outcome {
 
 // Validates once (CheckLabelledProblem, the options), inverts conventions
 // (options.invert_A / invert_B), then solves (header). Uses options.method,
-// solver, robust, robust_options, repeat, invert_A, invert_B, rigid_cell.
+// solver, invert_A, invert_B, caller (for the messages); refuses robust,
+// certify and repeat != 1.
 LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
                                             const CalibrateOptions& options = {});
 

@@ -109,6 +109,27 @@ TEST(Labelled, ABadGraphIsAnErrorNamingTheUnknown) {
   EXPECT_NE(r3.message.find("--method ml"), std::string::npos) << r3.message;
 }
 
+TEST(Labelled, OptionsItDoesNotImplementAreRefusedByName) {
+  const Cell cell = MakeCell(2, 2, 6, 0.1, 0.001, 3);
+  CalibrateOptions robust;
+  robust.robust = true;
+  robust.caller = Caller::kPython;
+  const LabelledCalibrationReport r1 = CalibrateLabelled(cell.problem, robust);
+  EXPECT_EQ(r1.status, Status::kInvalidOptions);
+  EXPECT_EQ(r1.message, "robust=True is not available with labelled unknowns (x, z labels): solve without it");
+  CalibrateOptions certify;
+  certify.certify = true;
+  certify.caller = Caller::kCli;
+  EXPECT_EQ(CalibrateLabelled(cell.problem, certify).message,
+            "--certify is not available with labelled unknowns (x, z labels): solve without it");
+  CalibrateOptions repeat;
+  repeat.repeat = 5;
+  repeat.caller = Caller::kCli;
+  EXPECT_EQ(CalibrateLabelled(cell.problem, repeat).message,
+            "--repeat 5 is not available with labelled unknowns (x, z labels): solve once");
+  EXPECT_TRUE(CalibrateLabelled(cell.problem).ok());
+}
+
 TEST(Labelled, ADisconnectedGraphIsSolvedPerComponentWithAWarning) {
   const Cell a = MakeCell(1, 1, 8, 0.1, 0.001, 4);
   const Cell b = MakeCell(1, 1, 8, 0.1, 0.001, 6);
