@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "axzb/app/text_files.h"
+#include "axzb/calibration/labelled.h"
+#include "axzb/simulation/cell.h"
 #include "axzb/core/matrices.h"
 #include "axzb/core/so3.h"
 #include "test_util.h"
@@ -168,6 +170,159 @@ TEST(ParseNoiseJson, GivesTheReadersMessages) {
   EXPECT_EQ(ParseNoiseJson("{\"A\": {\"rotation_deg\": -1, \"translation\": 1}}").check.message,
             "noise.A.rotation_deg: must be a finite number >= 0");
   EXPECT_FALSE(ParseNoiseJson("[1]").ok());
+}
+
+// ------------------------------------------------------ labelled input ---
+
+// ValidDoc with labels: pairs alternate between (tag_0, cam_0) and (tag_1, cam_0),
+// the last pair unlabelled (X, Z).
+json LabelledDoc() {
+  json doc = ValidDoc(6);
+  for (size_t m = 0; m + 1 < doc["pairs"].size(); ++m) {
+    doc["pairs"][m]["x"] = m % 2 ? "tag_1" : "tag_0";
+    doc["pairs"][m]["z"] = "cam_0";
+  }
+  return doc;
+}
+
+std::string PoseInputError(const json& doc) {
+  const StatusOr<PoseInput> p = ParsePoseInputJson(doc.dump());
+  EXPECT_FALSE(p.ok());
+  EXPECT_EQ(p.check.message.find('\n'), std::string::npos) << p.check.message;
+  return p.check.message;
+}
+
+TEST(LabelledJson, WithoutLabelsItIsTheProblemOfParseProblemJson) {
+  json doc = ValidDoc();
+  doc["noise"] = {{"A", {{"rotation_deg", 0.29}, {"translation", 0.58}}}};
+  const StatusOr<PoseInput> p = ParsePoseInputJson(doc.dump());
+  ASSERT_TRUE(p.ok()) << p.check.message;
+  ASSERT_TRUE(std::holds_alternative<Problem>(p.value));
+  const Problem& problem = std::get<Problem>(p.value);
+  const StatusOr<Problem> q = ParseProblemJson(doc.dump());
+  ASSERT_EQ(problem.pairs.size(), q.value.pairs.size());
+  EXPECT_EQ(problem.pairs[2].A.ToMatrix(), q.value.pairs[2].A.ToMatrix());
+  EXPECT_EQ(problem.noise->A.translation, 0.58);
+  // The errors are ParseProblemJson's.
+  doc["pairs"][1]["B"][3][0] = 0.5;
+  EXPECT_EQ(PoseInputError(doc), ErrorOf(doc.dump()));
+  // Per-label noise without labels is an error, not ignored.
+  doc = ValidDoc();
+  doc["noise"] = {{"per_label", {{"X", {{"A", {{"rotation_deg", 1}, {"translation", 1}}}}}}}};
+  EXPECT_NE(PoseInputError(doc).find("noise.per_label: per-label noise needs labelled pairs"), std::string::npos);
+}
+
+TEST(LabelledJson, ReadsLabelsInOrderOfFirstUseAndPerLabelNoise) {
+  json doc = LabelledDoc();
+  doc["noise"] = {{"A", {{"rotation_deg", 0.1}, {"translation", 1.0}}},
+                  {"per_label", {{"cam_0", {{"A", {{"rotation_deg", 0.2}, {"translation", 2.0}}}}},
+                                 {"tag_1", {{"B", {{"rotation_deg", 0.3}, {"translation", 3.0}}}}}}}};
+  const StatusOr<PoseInput> p = ParsePoseInputJson(doc.dump());
+  ASSERT_TRUE(p.ok()) << p.check.message;
+  ASSERT_TRUE(std::holds_alternative<LabelledProblem>(p.value));
+  const LabelledProblem& l = std::get<LabelledProblem>(p.value);
+  EXPECT_EQ(l.x_labels, (std::vector<std::string>{"tag_0", "tag_1", "X"}));
+  EXPECT_EQ(l.z_labels, (std::vector<std::string>{"cam_0", "Z"}));
+  ASSERT_EQ(l.pairs.size(), 6u);
+  EXPECT_EQ(l.pairs[1].x, 1);
+  EXPECT_EQ(l.pairs[5].x, 2);
+  EXPECT_EQ(l.pairs[5].z, 1);
+  ASSERT_TRUE(l.noise.has_value());
+  EXPECT_EQ(l.noise->A.translation, 1.0);
+  EXPECT_EQ(l.per_label.at("cam_0").A->translation, 2.0);
+  EXPECT_FALSE(l.per_label.at("cam_0").B.has_value());
+  EXPECT_EQ(NoiseOfPair(l, 1)->B.translation, 3.0);
+  EXPECT_TRUE(CheckLabelledProblem(l).ok());
+}
+
+TEST(LabelledJson, BadLabelsNameThePlace) {
+  json doc = LabelledDoc();
+  doc["pairs"][3]["x"] = "";
+  EXPECT_EQ(PoseInputError(doc), "pairs[3].x: must be a non-empty string (the label of the pair's X)");
+  doc = LabelledDoc();
+  doc["pairs"][2]["z"] = 7;
+  EXPECT_EQ(PoseInputError(doc),
+            "pairs[2].z: must be a non-empty string (the label of the pair's Z), got number");
+  // A label used on one side and then the other names both places.
+  doc = LabelledDoc();
+  doc["pairs"][4]["z"] = "tag_1";
+  EXPECT_EQ(PoseInputError(doc),
+            "pairs[4].z: 'tag_1' is the X of pairs[1] (pairs[1].x); a label names one unknown, an X or a Z");
+  doc = LabelledDoc();
+  doc["pairs"][3]["x"] = "cam_0";
+  EXPECT_NE(PoseInputError(doc).find("pairs[3].x: 'cam_0' is the Z of pairs[0]"), std::string::npos);
+  // Per-label noise for no label, or with a key that is no side.
+  doc = LabelledDoc();
+  doc["noise"] = {{"per_label", {{"cam_9", {{"A", {{"rotation_deg", 1}, {"translation", 1}}}}}}}};
+  EXPECT_EQ(PoseInputError(doc), "noise.per_label.cam_9: not the label of any pair");
+  doc["noise"] = {{"per_label", {{"cam_0", {{"a", {{"rotation_deg", 1}, {"translation", 1}}}}}}}};
+  EXPECT_EQ(PoseInputError(doc), "noise.per_label.cam_0: unknown key 'a' (known: A, B)");
+  doc["noise"] = {{"per_label", {{"cam_0", {{"B", {{"rotation_deg", -1}, {"translation", 1}}}}}}}};
+  EXPECT_EQ(PoseInputError(doc), "noise.per_label.cam_0.B.rotation_deg: must be a finite number >= 0");
+  doc["noise"] = {{"per_label", 3}};
+  EXPECT_NE(PoseInputError(doc).find("noise.per_label: must be an object"), std::string::npos);
+  // The pose errors are the same as without labels.
+  doc = LabelledDoc();
+  doc["pairs"][2]["A"][0][0] = "x";
+  EXPECT_EQ(PoseInputError(doc), "pairs[2].A[0][0]: must be a number, got string");
+}
+
+TEST(LabelPairs, CountsMustMatch) {
+  const Simulation sim = testing::PaperData(3, NoiseCase::kNone);
+  EXPECT_EQ(LabelPairs(sim.problem.pairs, {"a", "b"}, {}).check.message,
+            "x has 2 labels for 3 pairs (one per pair)");
+  const StatusOr<LabelledProblem> z_only = LabelPairs(sim.problem.pairs, {}, {"c0", "c1", "c0"});
+  ASSERT_TRUE(z_only.ok());
+  EXPECT_EQ(z_only.value.x_labels, (std::vector<std::string>{"X"}));
+  EXPECT_EQ(z_only.value.z_labels, (std::vector<std::string>{"c0", "c1"}));
+}
+
+TEST(LabelledJson, TheOutputKeysEveryUnknownByLabel) {
+  // A small cell, calibrated, written, and read back.
+  CellOptions cell_options;
+  cell_options.num_cameras = 2;
+  cell_options.num_targets = 2;
+  cell_options.num_stations = 15;
+  const CellSimulation cell = SimulateCell(cell_options);
+  const json sim = json::parse(CellSimulationToJson(cell, cell_options, 1000.0, "mm"));
+  EXPECT_EQ(sim["units"], "mm");
+  EXPECT_EQ(sim["pairs"].size(), cell.problem.pairs.size());
+  EXPECT_EQ(sim["pairs"][0]["x"], cell.problem.x_labels[cell.problem.pairs[0].x]);
+  EXPECT_NEAR(sim["truth"]["Z"]["cam_1"][0][3].get<double>(), 1000.0 * cell.Z_true[1].translation.x(), 1e-9);
+  const StatusOr<PoseInput> read = ParsePoseInputJson(sim.dump());
+  ASSERT_TRUE(read.ok()) << read.check.message;
+  const LabelledProblem& problem = std::get<LabelledProblem>(read.value);
+  const LabelledCalibrationReport report = CalibrateLabelled(problem);
+  ASSERT_TRUE(report.ok()) << report.message;
+  const json out = json::parse(LabelledReportToJson(report, problem));
+  EXPECT_EQ(out["method"], "ml");
+  EXPECT_EQ(out["status"], "ok");
+  for (const char* side : {"X", "Z"}) {
+    ASSERT_EQ(out[side].size(), 2u);
+    ASSERT_EQ(out["uncertainty"][side].size(), 2u);
+    for (const auto& [label, matrix] : out[side].items()) {
+      EXPECT_EQ(matrix[3], json({0, 0, 0, 1}));
+      EXPECT_GT(out["uncertainty"][side][label]["rotation_deg"].get<double>(), 0.0);
+      EXPECT_GT(out["uncertainty"][side][label]["translation"].get<double>(), 0.0);
+    }
+  }
+  ASSERT_EQ(out["uncertainty"]["covariance"].size(), 24u);
+  ASSERT_EQ(out["uncertainty"]["covariance_blocks"].size(), 4u);
+  EXPECT_EQ(out["uncertainty"]["covariance_blocks"][0], json({"X", problem.x_labels[0]}));
+  EXPECT_EQ(out["uncertainty"]["covariance_blocks"][3], json({"Z", problem.z_labels[1]}));
+  // The block of an unknown in the covariance gives its levels.
+  const double c00 = out["uncertainty"]["covariance"][6][6].get<double>() +
+                     out["uncertainty"]["covariance"][7][7].get<double>() +
+                     out["uncertainty"]["covariance"][8][8].get<double>();
+  EXPECT_NEAR(std::sqrt(c00) * kDegPerRad,
+              out["uncertainty"]["X"][problem.x_labels[1]]["rotation_deg"].get<double>(), 1e-9);
+  EXPECT_EQ(out["residuals"]["pairs"].size(), problem.pairs.size());
+  EXPECT_EQ(out["graph"]["components"].size(), 1u);
+  int measurements = 0;
+  for (const json& e : out["graph"]["edges"]) measurements += e["measurements"].get<int>();
+  EXPECT_EQ(measurements, static_cast<int>(problem.pairs.size()));
+  EXPECT_TRUE(out["pooling"].contains("rigid_cell"));
+  EXPECT_TRUE(out["warnings"].is_array());
 }
 
 }  // namespace

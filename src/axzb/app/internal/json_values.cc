@@ -44,8 +44,6 @@ StatusOr<Rigid3> ParseRigidJson(const json& j, const std::string& where) {
   return Rigid3(ProjectToSO3(m.value.topLeftCorner<3, 3>()), m.value.topRightCorner<3, 1>());
 }
 
-namespace {
-
 StatusOr<NoiseLevel> ParseNoiseLevelJson(const json& j, const std::string& where) {
   const JsonFields f("");
   if (!j.is_object()) {
@@ -67,8 +65,6 @@ StatusOr<NoiseLevel> ParseNoiseLevelJson(const json& j, const std::string& where
   out.translation = values[1];
   return out;
 }
-
-}  // namespace
 
 StatusOr<NoiseModel> ParseNoiseModelJson(const json& noise) {
   if (!noise.is_object()) {

@@ -30,6 +30,10 @@ StatusOr<Eigen::Matrix4d> ParseMatrix4Json(const nlohmann::json& j, const std::s
 // (ProjectToSO3), so that it is a proper rigid transform.
 StatusOr<Rigid3> ParseRigidJson(const nlohmann::json& j, const std::string& where);
 
+// A noise level {"rotation_deg", "translation"}, finite and >= 0:
+// "<where>.translation: missing or not a number".
+StatusOr<NoiseLevel> ParseNoiseLevelJson(const nlohmann::json& j, const std::string& where);
+
 // The noise model, messages under "noise" ("noise.A.translation: ...").
 StatusOr<NoiseModel> ParseNoiseModelJson(const nlohmann::json& j);
 
