@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -786,3 +789,202 @@ TEST(Cli, CertifyWithBadInputOrNoSolutionFailsInOneLine) {
     }
   }
 }
+
+// ------------------------------------------ several cameras and targets ---
+
+namespace {
+
+// Writes the labelled pairs of `doc` (a simulated eye-to-hand cell: x labels
+// tag_T, z labels cam_C) as a folder of tag_T_cam_C_{A,B}.csv files, rows
+// w,x,y,z,px,py,pz.
+std::string WriteCsvFolder(const std::string& name, const json& doc) {
+  const std::string dir = TmpDir() + "/" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto row = [](const json& m) {
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) R(r, c) = m[r][c].get<double>();
+    const Eigen::Quaterniond q(R);
+    char line[256];
+    std::snprintf(line, sizeof(line), "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", q.w(), q.x(), q.y(), q.z(),
+                  m[0][3].get<double>(), m[1][3].get<double>(), m[2][3].get<double>());
+    return std::string(line);
+  };
+  std::map<std::string, std::pair<std::string, std::string>> files;
+  for (const json& p : doc["pairs"]) {
+    auto& f = files[p["x"].get<std::string>() + "_" + p["z"].get<std::string>()];
+    f.first += row(p["A"]);
+    f.second += row(p["B"]);
+  }
+  for (const auto& [stem, text] : files) {
+    std::ofstream(dir + "/" + stem + "_A.csv") << "w,x,y,z,px,py,pz\n" << text.first;
+    std::ofstream(dir + "/" + stem + "_B.csv") << "w,x,y,z,px,py,pz\n" << text.second;
+  }
+  return dir;
+}
+
+// The labels of an object's keys, sorted.
+std::vector<std::string> Keys(const json& object) {
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : object.items()) keys.push_back(key);
+  return keys;
+}
+
+TEST(Cli, SimulateACellThenCalibrateKeysEveryUnknownByLabel) {
+  for (const char* setup : {"eye-to-hand", "eye-in-hand"}) {
+    const std::string tag = std::string("cell_exact_") + setup;
+    const CliRun sim =
+        Axzb(std::string("simulate --cameras 3 --targets 4 --stations 20 --case 1 --seed 4 --setup ") + setup, tag);
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const json doc = json::parse(sim.out);
+    for (const json& p : doc["pairs"]) {
+      ASSERT_TRUE(p["x"].is_string());
+      ASSERT_TRUE(p["z"].is_string());
+    }
+    const bool to_hand = std::string(setup) == "eye-to-hand";
+    const std::vector<std::string> tags = {"tag_0", "tag_1", "tag_2", "tag_3"}, cams = {"cam_0", "cam_1", "cam_2"};
+    EXPECT_EQ(Keys(doc["truth"]["X"]), to_hand ? tags : cams);
+    EXPECT_EQ(Keys(doc["truth"]["Z"]), to_hand ? cams : tags);
+
+    const CliRun cal = Axzb("calibrate " + WriteFile(tag + ".json", sim.out), tag + "_cal");
+    ASSERT_EQ(cal.status, 0) << cal.err;
+    const json out = json::parse(cal.out);
+    EXPECT_EQ(out["method"], "ml");
+    for (const char* side : {"X", "Z"}) {
+      ASSERT_TRUE(out[side].is_object()) << out[side];
+      EXPECT_EQ(Keys(out[side]), Keys(doc["truth"][side]));
+      EXPECT_EQ(Keys(out["uncertainty"][side]), Keys(doc["truth"][side]));
+      for (const auto& [label, truth] : doc["truth"][side].items()) {
+        EXPECT_LT(MaxAbsDiff(out[side][label], truth), 1e-6) << side << " " << label;
+        EXPECT_EQ(out[side][label][3], json({0, 0, 0, 1}));
+      }
+    }
+    EXPECT_EQ(out["uncertainty"]["covariance"].size(), 6u * 7u);
+    EXPECT_EQ(out["graph"]["components"].size(), 1u);
+  }
+}
+
+TEST(Cli, ACellsErrorsAreWithinItsPerLabelUncertainty) {
+  const CliRun sim = Axzb("simulate --cameras 3 --targets 4 --stations 20 --case 4 --noise gaussian --seed 6", "cell4");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json doc = json::parse(sim.out);
+  const CliRun cal = Axzb("calibrate " + WriteFile("cell4.json", sim.out), "cell4_cal");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const json out = json::parse(cal.out);
+  for (const char* side : {"X", "Z"}) {
+    for (const auto& [label, truth] : doc["truth"][side].items()) {
+      const json& got = out[side][label];
+      const double error = std::hypot(std::hypot(got[0][3].get<double>() - truth[0][3].get<double>(),
+                                                 got[1][3].get<double>() - truth[1][3].get<double>()),
+                                      got[2][3].get<double>() - truth[2][3].get<double>());
+      const double expected = out["uncertainty"][side][label]["translation"].get<double>();
+      EXPECT_GT(expected, 0.0);
+      EXPECT_LT(error, 4.0 * expected) << side << " " << label;  // mm
+    }
+  }
+}
+
+TEST(Cli, UnlabelledInputGivesOneXAndOneZAsBefore) {
+  const CliRun sim = Axzb("simulate --case 4 --stations 12 --seed 2", "unlabelled");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const CliRun cal = Axzb("calibrate " + WriteFile("unlabelled.json", sim.out), "unlabelled_cal");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const json out = json::parse(cal.out);
+  EXPECT_TRUE(out["X"].is_array());
+  EXPECT_TRUE(out["Z"].is_array());
+  EXPECT_TRUE(out["uncertainty"]["X"].contains("rotation_deg"));
+  EXPECT_EQ(out["uncertainty"]["covariance"].size(), 12u);
+  EXPECT_FALSE(out.contains("graph"));
+}
+
+TEST(Cli, LabelledInputRefusesWhatItDoesNotSolveInOneLine) {
+  const CliRun sim = Axzb("simulate --cameras 2 --targets 2 --stations 12", "cell_refuse");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const std::string input = WriteFile("cell_refuse.json", sim.out);
+  const std::pair<const char*, const char*> cases[] = {
+      {"--method shah", "method 'shah' solves one camera-target pair; with labelled unknowns use --method ml"},
+      {"--method kronecker", "method 'kronecker'"},
+      {"--robust", "--robust is not available with labelled unknowns"},
+      {"--certify", "--certify is not available with labelled unknowns"},
+      {"--repeat 3", "--repeat 3 is not available with labelled unknowns"},
+      {"--noise-model '{\"per_label\": {\"cam_7\": {\"A\": {\"rotation_deg\": 1, \"translation\": 1}}}}'",
+       "cam_7"}};
+  int k = 0;
+  for (const auto& [flags, expected] : cases) {
+    const std::string tag = "cell_refuse_" + std::to_string(k++);
+    const CliRun r = Axzb("calibrate " + input + " " + flags, tag);
+    EXPECT_NE(r.status, 0) << flags;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_TRUE(OneLine(r.err)) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+  }
+}
+
+TEST(Cli, CalibratesACsvFolderOfTagCamFiles) {
+  const CliRun sim = Axzb("simulate --cameras 2 --targets 3 --stations 15 --case 1 --seed 8", "csv_cell");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json doc = json::parse(sim.out);
+  const std::string dir = WriteCsvFolder("csv_cell", doc);
+  const CliRun cal = Axzb("calibrate " + dir, "csv_cell_cal");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const json out = json::parse(cal.out);
+  for (const char* side : {"X", "Z"}) {
+    EXPECT_EQ(Keys(out[side]), Keys(doc["truth"][side]));
+    for (const auto& [label, truth] : doc["truth"][side].items()) {
+      EXPECT_LT(MaxAbsDiff(out[side][label], truth), 1e-6) << side << " " << label;
+    }
+  }
+  // The folder carries no noise model: ml estimates one and says so; one given apart is used.
+  EXPECT_NE(cal.err.find("no noise model"), std::string::npos) << cal.err;
+  const CliRun noisy = Axzb("calibrate " + dir +
+                                " --noise-model '{\"A\": {\"rotation_deg\": 0.1, \"translation\": 0.5}, "
+                                "\"B\": {\"rotation_deg\": 0.01, \"translation\": 0.1}}'",
+                            "csv_cell_noise");
+  ASSERT_EQ(noisy.status, 0) << noisy.err;
+  EXPECT_EQ(noisy.err.find("no noise model"), std::string::npos) << noisy.err;
+}
+
+TEST(Cli, BadCsvFoldersGetAOneLineErrorNamingTheFileAndRow) {
+  const CliRun sim = Axzb("simulate --cameras 2 --targets 2 --stations 12 --case 1", "csv_bad");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json doc = json::parse(sim.out);
+  struct Case {
+    const char* name;
+    std::function<void(const std::string& dir)> spoil;
+    std::string expected;
+  };
+  const auto append = [](const std::string& path, const std::string& text) {
+    std::ofstream(path, std::ios::app) << text;
+  };
+  const std::vector<Case> cases = {
+      {"columns", [&](const std::string& d) { append(d + "/tag_0_cam_0_A.csv", "1,0,0,0,1,2\n"); },
+       "tag_0_cam_0_A.csv: line "},
+      {"quaternion",
+       [&](const std::string& d) {
+         append(d + "/tag_1_cam_1_B.csv", "1.2,0,0,0,1,2,3\n");
+         append(d + "/tag_1_cam_1_A.csv", "1,0,0,0,1,2,3\n");
+       },
+       "tag_1_cam_1_B.csv: line "},
+      {"lengths", [&](const std::string& d) { append(d + "/tag_0_cam_0_B.csv", "1,0,0,0,1,2,3\n"); },
+       "tag_0_cam_0_B.csv: row "},
+      {"partner", [&](const std::string& d) { std::filesystem::remove(d + "/tag_1_cam_1_A.csv"); },
+       "tag_1_cam_1_B.csv: no partner 'tag_1_cam_1_A.csv'"}};
+  const std::map<std::string, std::string> detail = {{"columns", "6 values, expected 7"},
+                                                     {"quaternion", "not a unit quaternion"},
+                                                     {"lengths", "has no partner"},
+                                                     {"partner", "in the folder"}};
+  for (const Case& c : cases) {
+    const std::string dir = WriteCsvFolder(std::string("csv_bad_") + c.name, doc);
+    c.spoil(dir);
+    const CliRun r = Axzb("calibrate " + dir, std::string("csv_bad_") + c.name);
+    EXPECT_NE(r.status, 0) << c.name;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_TRUE(OneLine(r.err)) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(detail.at(c.name)), std::string::npos) << r.err;
+    if (std::string(c.name) != "partner") EXPECT_NE(r.err.find("row "), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace

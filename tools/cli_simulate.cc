@@ -1,4 +1,6 @@
-// axzb simulate [...] and axzb demo [...]: the paper's PUMA 560 experiment.
+// axzb simulate [...] and axzb demo [...]: the paper's PUMA 560 experiment;
+// axzb simulate --cameras K --targets T: a cell of several cameras and
+// targets (simulation/cell.h).
 #include <cstdio>
 #include <memory>
 
@@ -8,6 +10,7 @@
 #include "axzb/calibration/robust.h"
 #include "axzb/calibration/solve.h"
 #include "axzb/model/metrics.h"
+#include "axzb/simulation/cell.h"
 #include "axzb/simulation/outliers.h"
 #include "cli_common.h"
 
@@ -22,15 +25,27 @@ struct SimulateArgs {
   uint64_t outlier_seed = 1;
 };
 
-int RunSimulate(const SimulateArgs& args) {
-  const StatusOr<SimulationOptions> options = ToSimulationOptions(args.sim);
+int RunSimulateCell(const SimulateArgs& args, double unit_scale_from_mm) {
+  if (args.outliers > 0.0) return Fail("--outliers: not available for a cell (--cameras, --targets)");
+  const StatusOr<CellOptions> options = ToCellOptions(args.sim);
   if (!options.ok()) return Fail(options.check.message);
+  const CellSimulation sim = SimulateCell(options.value);
+  constexpr double kMmPerMetre = 1000.0;
+  const Check written = WriteTextFile(
+      args.output, CellSimulationToJson(sim, options.value, kMmPerMetre * unit_scale_from_mm, args.units));
+  return written.ok() ? 0 : Fail(written.message);
+}
+
+int RunSimulate(const SimulateArgs& args) {
   double unit_scale = 1.0;
   if (args.units == "m") {
     unit_scale = 1e-3;
   } else if (args.units != "mm") {
     return Fail("unknown unit '" + args.units + "' (known: mm, m)");
   }
+  if (IsCellSimulation(args.sim)) return RunSimulateCell(args, unit_scale);
+  const StatusOr<SimulationOptions> options = ToSimulationOptions(args.sim);
+  if (!options.ok()) return Fail(options.check.message);
   OutlierOptions outliers;
   outliers.fraction = args.outliers;
   outliers.seed = args.outlier_seed;
@@ -111,6 +126,40 @@ Command AddSimulateCommand(CLI::App* parent) {
   app->add_option("--outlier-seed", args->outlier_seed, "random seed of the outliers")
       ->capture_default_str();
   app->add_option("--output,-o", args->output, "output JSON file (default: standard output)");
+  NamedSimulationOptions& sim = args->sim;
+  app->add_option("--cameras", sim.cameras,
+                  "a cell of this many cameras (with --targets): labelled pairs, truth keyed by label "
+                  "(docs/formats.md); noise per --case, --rotation-sigma-deg, --translation-sigma")
+      ->check(CLI::Range(0, 1000));
+  app->add_option("--targets", sim.targets, "a cell of this many targets (with --cameras)")
+      ->check(CLI::Range(0, 1000));
+  app->add_option("--setup", sim.setup,
+                  "cell: eye-to-hand (fixed cameras, targets on the flange: X per target, Z per camera) "
+                  "or eye-in-hand (a rig of cameras on the flange: X per camera, Z per target)")
+      ->capture_default_str();
+  app->add_option("--pair-fraction", sim.pair_fraction,
+                  "cell: fraction of the camera-target pairs beyond a connecting backbone that ever see "
+                  "each other")
+      ->capture_default_str();
+  app->add_option("--visibility", sim.visibility, "cell: probability a linked pair is seen at a station")
+      ->capture_default_str();
+  app->add_option("--weak-pairs", sim.weak_pairs,
+                  "cell: fraction of the linked pairs off the backbone seen only at the narrow stations "
+                  "(a few degrees of rotation: weak alone)")
+      ->capture_default_str();
+  app->add_option("--weak-stations", sim.weak_stations, "cell: fraction of the stations that are narrow")
+      ->capture_default_str();
+  app->add_option("--weak-spread-deg", sim.weak_spread_deg, "cell: rotation spread of the narrow stations")
+      ->capture_default_str();
+  app->add_option("--camera-noise-ratio", sim.camera_noise_ratio,
+                  "cell: the last camera's noise on A over the first's (a geometric ramp; written per label)")
+      ->capture_default_str();
+  app->add_option("--nonrigid-deg", sim.nonrigid_deg,
+                  "cell: per-axis deviation of each camera-target pair's own X and Z rotations (not a rigid cell)")
+      ->capture_default_str();
+  app->add_option("--nonrigid-translation", sim.nonrigid_translation,
+                  "cell: the same for the translations, mm")
+      ->capture_default_str();
   return {app, [args] { return RunSimulate(*args); }};
 }
 

@@ -16,6 +16,8 @@ StatusOr<CalibrateOptions> ToCalibrateOptions(const NamedCalibrateOptions& named
   o.invert_B = named.invert_B;
   o.repeat = named.repeat;
   o.certify = named.certify;
+  o.rigid_cell = named.rigid_cell;
+  o.caller = named.caller;
   o.solver.mpso = named.mpso;
   if (named.mpso_range_tx) {
     o.solver.mpso.range_tX = MpsoBox::Cube(named.mpso_range_tx->first, named.mpso_range_tx->second);

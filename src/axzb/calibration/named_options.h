@@ -22,6 +22,10 @@ struct NamedCalibrateOptions {
   int repeat = 1;
   // Certify the global optimality of the chordal cost (calibrate.h, step 8).
   bool certify = false;
+  // Labelled problems: the strict model (calibrate.h rigid_cell).
+  bool rigid_cell = false;
+  // Who called: messages name options in the caller's words.
+  Caller caller = Caller::kCpp;
   // The mpso options (seed, particles, swarms, iterations, threads, polish,
   // ...); its ranges are set from the intervals below when given.
   MpsoOptions mpso;
