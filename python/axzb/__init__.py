@@ -3,6 +3,7 @@
     import axzb
     r = axzb.calibrate(A, B)          # A, B: (n, 4, 4), A_i X = Z B_i
     r.X, r.Z, r.uncertainty.covariance, r.warnings, r.to_dict()
+    r = axzb.calibrate(A, B, x=targets, z=cameras)   # labelled: r.X["tag_0"], r.Z["cam_1"]
 
 Frames (README, "The equation and the frames"): A_i = world_from_camera,
 B_i = base_from_flange, X = camera_from_flange, Z = world_from_base; each
@@ -21,8 +22,10 @@ from . import _axzb
 from ._axzb import (
     CalibrationResult,
     Camera,
+    CellSimulation,
     Certificate,
     ImageCalibrationResult,
+    LabelledCalibrationResult,
     Simulation,
     Uncertainty,
     calibrate,
@@ -40,8 +43,10 @@ from ._axzb import (
 __all__ = [
     "CalibrationResult",
     "Camera",
+    "CellSimulation",
     "Certificate",
     "ImageCalibrationResult",
+    "LabelledCalibrationResult",
     "Simulation",
     "Uncertainty",
     "calibrate",

@@ -7,8 +7,10 @@ import numpy.typing as npt
 from ._axzb import (
     CalibrationResult as CalibrationResult,
     Camera as Camera,
+    CellSimulation as CellSimulation,
     Certificate as Certificate,
     ImageCalibrationResult as ImageCalibrationResult,
+    LabelledCalibrationResult as LabelledCalibrationResult,
     Simulation as Simulation,
     Uncertainty as Uncertainty,
     calibrate as calibrate,

@@ -81,6 +81,58 @@ class CalibrationResult:
     def to_json(self) -> str: """The CLI's JSON output as text."""
     def to_dict(self) -> dict[str, Any]: """The CLI's JSON output as a dict."""
 
+class LabelledCalibrationResult:
+    """The result of axzb.calibrate with x=, z= labels: every X and Z of a cell."""
+    @property
+    def X(self) -> dict[str, npt.NDArray[np.float64]]: """Label -> (4, 4) X."""
+    @property
+    def Z(self) -> dict[str, npt.NDArray[np.float64]]: """Label -> (4, 4) Z."""
+    @property
+    def x_labels(self) -> list[str]: """The X labels, in order of first use."""
+    @property
+    def z_labels(self) -> list[str]: """The Z labels, in order of first use."""
+    @property
+    def method(self) -> str: """The method that ran: 'ml'."""
+    @property
+    def status(self) -> str: """'ok'."""
+    @property
+    def uncertainty(self) -> Optional[dict[str, Any]]: """{'X': {label: {...}}, 'Z': {...}, 'covariance', 'covariance_blocks'}."""
+    @property
+    def residuals(self) -> dict: """{'rotation_deg': (n,), 'translation': (n,), 'rms_rotation_deg', 'rms_translation'}."""
+    @property
+    def graph(self) -> dict[str, Any]: """{'edges': [...], 'components': [...]}."""
+    @property
+    def pooling(self) -> dict[str, Any]: """{'rigid_cell', 'rotation_deg', 'translation'}."""
+    @property
+    def warnings(self) -> list[str]: """Plain-words warnings."""
+    @property
+    def solve_seconds(self) -> float: """Wall time of the solve."""
+    def to_json(self) -> str: """The CLI's JSON output as text."""
+    def to_dict(self) -> dict[str, Any]: """The CLI's JSON output as a dict."""
+
+class CellSimulation:
+    """A simulated cell of several cameras and targets, labelled, with the truth; mm."""
+    @property
+    def A(self) -> npt.NDArray[np.float64]: """(n, 4, 4) A_m."""
+    @property
+    def B(self) -> npt.NDArray[np.float64]: """(n, 4, 4) base_from_flange."""
+    @property
+    def x(self) -> list[str]: """The X label of every measurement."""
+    @property
+    def z(self) -> list[str]: """The Z label of every measurement."""
+    @property
+    def noise(self) -> Optional[dict[str, Any]]: """The noise model, as calibrate's noise= (with per_label)."""
+    @property
+    def X_true(self) -> dict[str, npt.NDArray[np.float64]]: """Label -> (4, 4) the true X."""
+    @property
+    def Z_true(self) -> dict[str, npt.NDArray[np.float64]]: """Label -> (4, 4) the true Z."""
+    @property
+    def station(self) -> list[int]: """The station of every measurement."""
+    @property
+    def weak(self) -> list[bool]: """Per measurement: its camera-target pair is weak."""
+    def to_json(self) -> str: """The output of axzb simulate --cameras K --targets T."""
+    def to_dict(self) -> dict[str, Any]: """The output of axzb simulate --cameras K --targets T as a dict."""
+
 class Simulation:
     """Simulated data of the paper's experiment, with the truth."""
     @property
@@ -138,8 +190,10 @@ def calibrate(A: ArrayLike, B: ArrayLike, method: str = "ml", noise: Optional[No
               certify: bool = False, mpso_seed: int = 1, mpso_particles: int = 20, mpso_swarms: int = 8,
               mpso_iterations: int = 100, mpso_threads: int = 0, mpso_polish: bool = True,
               mpso_range_tx: Optional[Tuple[float, float]] = None,
-              mpso_range_tz: Optional[Tuple[float, float]] = None) -> CalibrationResult:
-    """Solve A_i X = Z B_i; A, B: (n, 4, 4). ValueError on bad input."""
+              mpso_range_tz: Optional[Tuple[float, float]] = None,
+              x: Optional[Sequence[str]] = None,
+              z: Optional[Sequence[str]] = None) -> Union[CalibrationResult, LabelledCalibrationResult]:
+    """Solve A_i X = Z B_i; A, B: (n, 4, 4); x, z: one label per pair (labelled unknowns). ValueError on bad input."""
 
 def certify(A: ArrayLike, B: ArrayLike, X: ArrayLike, Z: ArrayLike, noise: Optional[NoiseDict] = None,
             search: bool = True) -> Certificate:
@@ -151,8 +205,12 @@ def cramer_rao_bound(A: ArrayLike, B: ArrayLike, X: ArrayLike, Z: ArrayLike,
 
 def simulate(case: int = 4, stations: int = 10, seed: int = 1, noise: str = "uniform",
              rotation_sigma_deg: float = ..., translation_sigma: float = ...,
-             robot: str = "puma560", outliers: float = 0.0, outlier_seed: int = 1) -> Simulation:
-    """The paper's PUMA 560 experiment, truth included."""
+             robot: str = "puma560", outliers: float = 0.0, outlier_seed: int = 1, cameras: int = 0,
+             targets: int = 0, setup: str = "eye-to-hand", pair_fraction: float = ..., visibility: float = ...,
+             weak_pairs: float = ..., weak_stations: float = ..., weak_spread_deg: float = ...,
+             camera_noise_ratio: float = ..., nonrigid_deg: float = 0.0,
+             nonrigid_translation: float = 0.0) -> Union[Simulation, CellSimulation]:
+    """The paper's PUMA 560 experiment, truth included; cameras/targets > 0: a CellSimulation."""
 
 def study(trials: int = 200, stations: Sequence[int] = ..., methods: Optional[Sequence[str]] = None,
           cases: Sequence[int] = (1, 2, 3, 4), noise: str = "uniform", seed: int = 1,

@@ -1,5 +1,6 @@
 // axzb.calibrate, axzb.methods, axzb.cramer_rao_bound, axzb.certify: numpy
-// in, the library's Calibrate (calibration/calibrate.h), FirstOrderCovariance
+// in, the library's Calibrate (calibration/calibrate.h), CalibrateLabelled
+// (calibration/labelled.h: with x=, z= labels), FirstOrderCovariance
 // (model/uncertainty.h) and Certify (certify/certificate.h), results out.
 #include <algorithm>
 #include <chrono>
@@ -9,8 +10,10 @@
 
 #include "axzb/app/pose_json.h"
 #include "axzb/calibration/calibrate.h"
+#include "axzb/calibration/labelled.h"
 #include "axzb/calibration/named_options.h"
 #include "axzb/certify/certificate.h"
+#include "axzb/core/matrices.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
 #include "axzb/model/uncertainty.h"
@@ -26,6 +29,87 @@ struct PyCalibration {
   CalibrationReport report;
   Method method = Method::kMl;
 };
+
+// What axzb.calibrate returns with labels: the report and the problem it
+// solved (for the labels).
+struct PyLabelledCalibration {
+  LabelledCalibrationReport report;
+  LabelledProblem problem;
+  std::string ToJson() const { return LabelledReportToJson(report, problem); }
+};
+
+// One label per pair from a list, a tuple or an array of strings; None: none.
+std::vector<std::string> ToLabels(py::handle labels, const char* name) {
+  if (labels.is_none()) return {};
+  if (py::isinstance<py::str>(labels) || !py::isinstance<py::iterable>(labels)) {
+    throw py::value_error(std::string(name) + ": must be one label per pair (a list or an array of strings), got " +
+                          std::string(py::str(py::type::handle_of(labels).attr("__name__"))));
+  }
+  std::vector<std::string> out;
+  for (py::handle item : py::iter(labels)) {
+    if (!py::isinstance<py::str>(item)) {
+      throw py::value_error(std::string(name) + "[" + std::to_string(out.size()) + "]: a label must be a string, got " +
+                            std::string(py::str(py::type::handle_of(item).attr("__name__"))));
+    }
+    out.push_back(item.cast<std::string>());
+  }
+  return out;
+}
+
+LabelledProblem ToLabelledProblem(py::handle A, py::handle B, py::handle x, py::handle z, py::handle noise) {
+  const Matrix4dList a = ToMatrices(A, "A");
+  const Matrix4dList b = ToMatrices(B, "B");
+  const StatusOr<Problem> poses = ProblemFromMatrices(a, b, std::nullopt);
+  ThrowIfFailed(poses.check);
+  StatusOr<LabelledProblem> problem = LabelPairs(poses.value.pairs, ToLabels(x, "x"), ToLabels(z, "z"));
+  ThrowIfFailed(problem.check);
+  if (!noise.is_none()) {
+    const StatusOr<LabelledNoise> levels = ParseLabelledNoiseJson(JsonDumps(noise, "noise"));
+    ThrowIfFailed(levels.check);
+    problem.value.noise = levels.value.noise;
+    problem.value.per_label = levels.value.per_label;
+  }
+  return std::move(problem.value);
+}
+
+PyLabelledCalibration RunLabelled(LabelledProblem problem, const CalibrateOptions& options) {
+  PyLabelledCalibration out;
+  out.problem = std::move(problem);
+  {
+    py::gil_scoped_release release;
+    out.report = CalibrateLabelled(out.problem, options);
+  }
+  if (!out.report.ok()) throw py::value_error(out.report.message);
+  return out;
+}
+
+// Label -> (4, 4) array.
+py::dict ByLabel(const std::vector<std::string>& labels, const std::vector<Rigid3>& poses) {
+  py::dict out;
+  for (size_t k = 0; k < poses.size(); ++k) out[py::str(labels[k])] = poses[k].ToMatrix();
+  return out;
+}
+
+std::string LabelledRepr(const PyLabelledCalibration& c) {
+  const LabelledCalibrationReport& r = c.report;
+  const PairResidual rms = RmsResidual(r.residuals);
+  std::ostringstream s;
+  s.precision(4);
+  s << "<axzb.LabelledCalibrationResult method='" << MethodToString(r.method) << "', " << r.residuals.size()
+    << " measurements, " << r.X.size() << " X (" << r.graph.edges.size() << " camera-target pairs), " << r.Z.size()
+    << " Z, rms residual " << rms.rotation_deg << " deg / " << rms.translation << ", " << r.warnings.size()
+    << " warning" << (r.warnings.size() == 1 ? "" : "s") << ">";
+  for (size_t k = 0; k < r.X.size() && k < r.X_uncertainty.size(); ++k) {
+    s << "\n  X '" << c.problem.x_labels[k] << "': expected error " << r.X_uncertainty[k].rotation_deg << " deg / "
+      << r.X_uncertainty[k].translation;
+  }
+  for (size_t k = 0; k < r.Z.size() && k < r.Z_uncertainty.size(); ++k) {
+    s << "\n  Z '" << c.problem.z_labels[k] << "': expected error " << r.Z_uncertainty[k].rotation_deg << " deg / "
+      << r.Z_uncertainty[k].translation;
+  }
+  for (const std::string& w : r.warnings) s << "\n  warning: " << w;
+  return s.str();
+}
 
 // The common form {"A": {"rotation_deg": r, "translation": t}, "B": {...}}
 // with finite numbers >= 0 and no other keys, read directly (a JSON round
@@ -281,6 +365,70 @@ void BindCalibrate(py::module_& m) {
            "the CLI's JSON output (axzb calibrate) as a dict: json.loads(self.to_json())")
       .def("__repr__", &Repr);
 
+  py::class_<PyLabelledCalibration>(
+      m, "LabelledCalibrationResult",
+      "The result of axzb.calibrate with x=, z= labels: every X and Z of a cell (the CLI's JSON for "
+      "labelled input, as attributes).")
+      .def_property_readonly("X", [](const PyLabelledCalibration& c) { return ByLabel(c.problem.x_labels, c.report.X); },
+                             "dict label -> (4, 4) float64: each X (target_from_flange per target eye-to-hand, "
+                             "camera_from_flange per camera eye-in-hand)")
+      .def_property_readonly("Z", [](const PyLabelledCalibration& c) { return ByLabel(c.problem.z_labels, c.report.Z); },
+                             "dict label -> (4, 4) float64: each Z (camera_from_base per camera eye-to-hand, "
+                             "target_from_base per target eye-in-hand)")
+      .def_property_readonly("x_labels", [](const PyLabelledCalibration& c) { return c.problem.x_labels; },
+                             "the X labels, in order of first use (the order of the covariance's blocks)")
+      .def_property_readonly("z_labels", [](const PyLabelledCalibration& c) { return c.problem.z_labels; },
+                             "the Z labels, in order of first use")
+      .def_property_readonly("method", [](const PyLabelledCalibration& c) { return MethodToString(c.report.method); },
+                             "the method that ran: 'ml'")
+      .def_property_readonly("status", [](const PyLabelledCalibration& c) { return StatusToString(c.report.status); },
+                             "the library's status: 'ok'")
+      .def_property_readonly(
+          "uncertainty",
+          [](const PyLabelledCalibration& c) -> py::object {
+            py::dict d = JsonLoads(c.ToJson());
+            if (!d.contains("uncertainty")) return py::none();
+            py::dict u = d["uncertainty"];
+            if (c.report.covariance.size() > 0) u["covariance"] = c.report.covariance;
+            return u;
+          },
+          "{'X': {label: {'rotation_deg', 'translation'}}, 'Z': {...}, 'covariance': the joint (6K, 6K) "
+          "array, 'covariance_blocks': [['X', label], ..., ['Z', label]] its order, (w, v) per block, "
+          "rotations in radians}; None when not computed")
+      .def_property_readonly(
+          "residuals",
+          [](const PyLabelledCalibration& c) {
+            const auto& res = c.report.residuals;
+            Eigen::VectorXd rot(res.size()), trans(res.size());
+            for (size_t i = 0; i < res.size(); ++i) {
+              rot(i) = res[i].rotation_deg;
+              trans(i) = res[i].translation;
+            }
+            const PairResidual rms = RmsResidual(res);
+            py::dict d;
+            d["rotation_deg"] = rot;
+            d["translation"] = trans;
+            d["rms_rotation_deg"] = rms.rotation_deg;
+            d["rms_translation"] = rms.translation;
+            return d;
+          },
+          "residual of every measurement, input order: {'rotation_deg': (n,), 'translation': (n,), "
+          "'rms_rotation_deg', 'rms_translation'}")
+      .def_property_readonly("graph", [](const PyLabelledCalibration& c) { return py::object(JsonLoads(c.ToJson())["graph"]); },
+                             "the measurement graph: {'edges': [{'x', 'z', 'measurements'}], 'components': "
+                             "[{'X': [labels], 'Z': [labels]}]}")
+      .def_property_readonly("pooling", [](const PyLabelledCalibration& c) { return py::object(JsonLoads(c.ToJson())["pooling"]); },
+                             "{'rigid_cell', 'rotation_deg', 'translation'}: how far each camera-target pair's "
+                             "own X and Z were let deviate from the shared ones")
+      .def_property_readonly("warnings", [](const PyLabelledCalibration& c) { return c.report.warnings; },
+                             "plain-words warnings (a disconnected graph, likely typos in labels, estimated noise)")
+      .def_property_readonly("solve_seconds", [](const PyLabelledCalibration& c) { return c.report.solve_seconds; },
+                             "wall time of the solve")
+      .def("to_json", &PyLabelledCalibration::ToJson, "the CLI's JSON output (axzb calibrate), as text")
+      .def("to_dict", [](const PyLabelledCalibration& c) { return JsonLoads(c.ToJson()); },
+           "the CLI's JSON output (axzb calibrate) as a dict: json.loads(self.to_json())")
+      .def("__repr__", &LabelledRepr);
+
   m.def("methods", [] {
         std::vector<std::string> names;
         for (const MethodInfo& info : AllMethods()) names.push_back(info.name);
@@ -294,8 +442,9 @@ void BindCalibrate(py::module_& m) {
          bool invert_A, bool invert_B, int repeat, bool certify, uint64_t mpso_seed, int mpso_particles,
          int mpso_swarms, int mpso_iterations, int mpso_threads, bool mpso_polish,
          std::optional<std::pair<double, double>> mpso_range_tx,
-         std::optional<std::pair<double, double>> mpso_range_tz) {
+         std::optional<std::pair<double, double>> mpso_range_tz, py::object x, py::object z) -> py::object {
         NamedCalibrateOptions named;
+        named.caller = Caller::kPython;
         named.method = method;
         named.robust = robust;
         named.invert_A = invert_A;
@@ -311,7 +460,8 @@ void BindCalibrate(py::module_& m) {
         named.mpso_range_tx = mpso_range_tx;
         named.mpso_range_tz = mpso_range_tz;
         const CalibrateOptions options = ToOptions(named);
-        return Run(ToProblem(A, B, noise), options);
+        if (!x.is_none() || !z.is_none()) return py::cast(RunLabelled(ToLabelledProblem(A, B, x, z, noise), options));
+        return py::cast(Run(ToProblem(A, B, noise), options));
       },
       py::arg("A"), py::arg("B"), py::arg("method") = MethodToString(CalibrateOptions().method),
       py::arg("noise") = py::none(), py::arg("robust") = false, py::arg("invert_A") = false,
@@ -321,7 +471,7 @@ void BindCalibrate(py::module_& m) {
       py::arg("mpso_iterations") = MpsoOptions().max_iterations,
       py::arg("mpso_threads") = MpsoOptions().num_threads,
       py::arg("mpso_polish") = MpsoOptions().polish, py::arg("mpso_range_tx") = py::none(),
-      py::arg("mpso_range_tz") = py::none(),
+      py::arg("mpso_range_tz") = py::none(), py::arg("x") = py::none(), py::arg("z") = py::none(),
       R"doc(Solve A_i X = Z B_i (axzb calibrate).
 
 A, B: (n, 4, 4) arrays (or lists of 4x4 matrices), A_i = world_from_camera,
@@ -338,9 +488,17 @@ mpso_*: the options of `--method mpso` (seed, particles per swarm, swarms,
 iterations, threads (0: all cores), the final polish, search ranges (lo, hi)
 of each component of t_X and t_Z).
 
-Returns an axzb.CalibrationResult. Raises ValueError with the library's
-one-line message (which pair, what is wrong) on bad input. The GIL is
-released during the solve.)doc");
+x, z: several cameras and targets (labelled unknowns): one label per pair
+(a list or an array of strings), A_i X_{x[i]} = Z_{z[i]} B_i; either may be
+None (every pair "X" / "Z"). Eye-to-hand: x the target, z the camera; an
+eye-in-hand rig: x the camera, z the target. noise may then hold
+"per_label": {"cam_1": {"A": level, "B": level}}. The unknowns are solved
+jointly by ml (another method, robust, certify and repeat are refused).
+
+Returns an axzb.CalibrationResult, or with labels an
+axzb.LabelledCalibrationResult (X, Z: dicts label -> (4, 4)). Raises
+ValueError with the library's one-line message (which pair, what is wrong)
+on bad input. The GIL is released during the solve.)doc");
 
   m.def(
       "cramer_rao_bound",
@@ -373,6 +531,7 @@ determine X and Z.)doc");
       [](py::object A, py::object B, const std::string& method, py::object noise, int repeat) {
         const Problem problem = ToProblem(A, B, noise);
         NamedCalibrateOptions named;
+        named.caller = Caller::kPython;
         named.method = method;
         const CalibrateOptions options = ToOptions(named);
         std::vector<double> seconds(static_cast<size_t>(std::max(repeat, 1)));
