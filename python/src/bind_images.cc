@@ -21,7 +21,7 @@ struct PyImageCalibration {
   ImageCalibrationResult result;
 };
 
-ImagePipelineOptions ToOptions(int holdout, uint64_t holdout_seed, const std::string& detector,
+ImagePipelineOptions ToImageOptions(int holdout, uint64_t holdout_seed, const std::string& detector,
                                std::optional<double> homography_threshold, bool refine_camera,
                                bool fix_camera, int distortion, bool fix_k3, bool zero_tangent,
                                const std::string& loss, int threads) {
@@ -59,7 +59,7 @@ cv::Mat ToMat(py::handle obj, size_t i) {
   return view.clone();
 }
 
-PyImageCalibration Run(const ImageDataset& dataset, const std::vector<cv::Mat>& images,
+PyImageCalibration RunImagePipeline(const ImageDataset& dataset, const std::vector<cv::Mat>& images,
                        const ImagePipelineOptions& options, const std::string& name) {
   PyImageCalibration out;
   {
@@ -128,7 +128,7 @@ void BindImages(py::module_& m) {
          bool refine_camera, bool fix_camera, int distortion, bool fix_k3, bool zero_tangent,
          const std::string& loss, int threads) {
         const ImagePipelineOptions options =
-            ToOptions(holdout, holdout_seed, detector, homography_threshold, refine_camera, fix_camera,
+            ToImageOptions(holdout, holdout_seed, detector, homography_threshold, refine_camera, fix_camera,
                       distortion, fix_k3, zero_tangent, loss, threads);
         StatusOr<ImageDataset> dataset;
         std::string name = "manifest";
@@ -153,7 +153,7 @@ void BindImages(py::module_& m) {
           size_t i = 0;
           for (py::handle image : images) mats.push_back(ToMat(image, i++));
         }
-        return Run(dataset.value, mats, options, name);
+        return RunImagePipeline(dataset.value, mats, options, name);
       },
       py::arg("manifest"), py::arg("base_dir") = py::none(), py::arg("images") = py::none(),
       py::arg("holdout") = 0, py::arg("holdout_seed") = 1,

@@ -12,7 +12,7 @@ namespace {
 
 using nlohmann::json;
 
-json Matrix(const Rigid3& t) {
+json PoseJson(const Rigid3& t) {
   json rows = json::array();
   const Eigen::Matrix4d m = t.ToMatrix();
   for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
@@ -23,7 +23,7 @@ json ValidDoc(int n = 4) {
   const Simulation sim = testing::PaperData(n, NoiseCase::kOnBoth);
   json doc;
   doc["pairs"] = json::array();
-  for (const PosePair& p : sim.problem.pairs) doc["pairs"].push_back({{"A", Matrix(p.A)}, {"B", Matrix(p.B)}});
+  for (const PosePair& p : sim.problem.pairs) doc["pairs"].push_back({{"A", PoseJson(p.A)}, {"B", PoseJson(p.B)}});
   return doc;
 }
 
@@ -38,7 +38,7 @@ TEST(JsonIo, ParsesPairsAndNoiseAndIgnoresUnknownKeys) {
   json doc = ValidDoc();
   doc["noise"] = {{"A", {{"rotation_deg", 0.29}, {"translation", 0.58}}},
                   {"B", {{"rotation_deg", 0.0}, {"translation", 0.0}}}};
-  doc["truth"] = {{"X", Matrix(PaperX())}};
+  doc["truth"] = {{"X", PoseJson(PaperX())}};
   doc["units"] = "mm";
   const StatusOr<Problem> p = ParseProblemJson(doc.dump());
   ASSERT_TRUE(p.ok()) << p.check.message;

@@ -11,7 +11,7 @@
 namespace axzb {
 namespace {
 
-std::string Fmt(double v) {
+std::string FormatValue(double v) {
   std::ostringstream s;
   s.precision(3);
   s << v;
@@ -23,12 +23,12 @@ Check CheckRotation(const Eigen::Matrix3d& R, const std::string& where) {
   if (!(err <= kRotationTolerance)) {
     return Check::Fail(Status::kInvalidInput,
                        where + ": rotation block is not a rotation (||R^T R - I|| = " +
-                           Fmt(err) + ", tolerance " + Fmt(kRotationTolerance) + ")");
+                           FormatValue(err) + ", tolerance " + FormatValue(kRotationTolerance) + ")");
   }
   if (R.determinant() <= 0.0) {
     return Check::Fail(Status::kInvalidInput,
                        where + ": rotation block is a reflection (det = " +
-                           Fmt(R.determinant()) + ", must be +1)");
+                           FormatValue(R.determinant()) + ", must be +1)");
   }
   return Check::Ok();
 }

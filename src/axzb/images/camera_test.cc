@@ -5,7 +5,7 @@
 namespace axzb {
 namespace {
 
-CameraModel Camera(int width, int height, std::vector<double> dist) {
+CameraModel DistortedCamera(int width, int height, std::vector<double> dist) {
   CameraModel c;
   const double f = 0.8 * width;
   c.K << f, 0.0, 0.5 * width - 2.5, 0.0, 1.01 * f, 0.5 * height + 3.5, 0.0, 0.0, 1.0;
@@ -25,7 +25,7 @@ TEST(UndistortPoints, InvertsProjectPointsForEveryCoefficientCount) {
        -0.02},
   };
   for (const std::vector<double>& dist : models) {
-    const CameraModel camera = Camera(640, 480, dist);
+    const CameraModel camera = DistortedCamera(640, 480, dist);
     std::vector<Eigen::Vector2d> pixels;
     for (double v = -0.5; v <= 480.0; v += 37.3) {
       for (double u = -0.5; u <= 640.0; u += 41.7) pixels.emplace_back(u, v);

@@ -11,7 +11,7 @@
 namespace axzb {
 namespace {
 
-IntrinsicsResult Failure(Status status, const std::string& message) {
+IntrinsicsResult IntrinsicsFailure(Status status, const std::string& message) {
   IntrinsicsResult r;
   r.status = status;
   r.message = message;
@@ -72,20 +72,20 @@ IntrinsicsResult CalibrateIntrinsics(const Target& target,
                                      const std::vector<TargetObservation>& views, int width,
                                      int height, const IntrinsicsOptions& options) {
   std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
-  if (!target.IsValid(&error)) return Failure(Status::kInvalidInput, error);
+  if (!options.IsValid(&error)) return IntrinsicsFailure(Status::kInvalidOptions, error);
+  if (!target.IsValid(&error)) return IntrinsicsFailure(Status::kInvalidInput, error);
   if (width <= 0 || height <= 0) {
-    return Failure(Status::kInvalidInput, "image size must be positive, got " +
+    return IntrinsicsFailure(Status::kInvalidInput, "image size must be positive, got " +
                                               std::to_string(width) + " x " +
                                               std::to_string(height));
   }
   for (size_t i = 0; i < views.size(); ++i) {
     const Check c = internal::CheckObservation(target, views[i], kIntrinsicsMinPointsPerView,
                                                "views[" + std::to_string(i) + "]");
-    if (!c.ok()) return Failure(c.status, c.message);
+    if (!c.ok()) return IntrinsicsFailure(c.status, c.message);
   }
   if (static_cast<int>(views.size()) < kIntrinsicsMinViews) {
-    return Failure(Status::kTooFewPairs, "need at least " + std::to_string(kIntrinsicsMinViews) +
+    return IntrinsicsFailure(Status::kTooFewPairs, "need at least " + std::to_string(kIntrinsicsMinViews) +
                                              " views of the target, got " +
                                              std::to_string(views.size()));
   }
@@ -118,7 +118,7 @@ IntrinsicsResult CalibrateIntrinsics(const Target& target,
         cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, options.max_iterations,
                          options.epsilon));
   } catch (const cv::Exception& e) {
-    return Failure(Status::kNoConvergence,
+    return IntrinsicsFailure(Status::kNoConvergence,
                    "cv::calibrateCamera failed: " + internal::OpenCvMessage(e));
   }
 
@@ -169,7 +169,7 @@ IntrinsicsResult CalibrateIntrinsics(const Target& target,
   per_view.convertTo(v64, CV_64F);
   for (size_t i = 0; i < views.size() && i < v64.total(); ++i) r.view_rms_px[i] = v64.at<double>(i);
   if (rvecs.size() != views.size() || tvecs.size() != views.size()) {
-    return Failure(Status::kNoConvergence, "cv::calibrateCamera returned no pose for some views");
+    return IntrinsicsFailure(Status::kNoConvergence, "cv::calibrateCamera returned no pose for some views");
   }
   for (size_t i = 0; i < views.size(); ++i) {
     r.camera_from_target.push_back(internal::RigidFromRodrigues(rvecs[i], tvecs[i]));
@@ -181,7 +181,7 @@ IntrinsicsResult CalibrateIntrinsics(const Target& target,
     finite = finite && p.rotation.allFinite() && p.translation.allFinite();
   }
   if (!finite || !r.camera.IsValid(&error)) {
-    return Failure(Status::kNoConvergence,
+    return IntrinsicsFailure(Status::kNoConvergence,
                    "cv::calibrateCamera did not reach a valid camera" +
                        (finite ? " (" + error + ")" : std::string(" (non-finite result)")));
   }

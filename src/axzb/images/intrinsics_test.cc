@@ -14,7 +14,7 @@ using testing::Observations;
 using testing::SyntheticViews;
 using testing::TestCamera;
 
-Target Chessboard() {
+Target IntrinsicsChessboard() {
   Target t;
   t.type = TargetType::kChessboard;
   t.cols = 9;
@@ -36,7 +36,7 @@ std::vector<double> NormalisedErrors(const IntrinsicsResult& r, const CameraMode
 }
 
 TEST(Intrinsics, RecoversTheCameraWithinItsReportedStandardDeviations) {
-  const Target target = Chessboard();
+  const Target target = IntrinsicsChessboard();
   const CameraModel truth = TestCamera();
   // Over several seeds, each error within 4 reported sigmas, and the sigmas
   // honest on average: the RMS of the normalised errors near 1 (0.88 here
@@ -66,7 +66,7 @@ TEST(Intrinsics, RecoversTheCameraWithinItsReportedStandardDeviations) {
 }
 
 TEST(Intrinsics, NoiseFreeViewsGiveTheCameraAndThePoses) {
-  const Target target = Chessboard();
+  const Target target = IntrinsicsChessboard();
   const CameraModel truth = TestCamera();
   const auto views = SyntheticViews(target, truth, 12, 0.0, 3);
   const IntrinsicsResult r =
@@ -89,7 +89,7 @@ TEST(Intrinsics, NoiseFreeViewsGiveTheCameraAndThePoses) {
 }
 
 TEST(Intrinsics, FewViewsHoldK3AtZero) {
-  const Target target = Chessboard();
+  const Target target = IntrinsicsChessboard();
   const CameraModel truth = TestCamera();
   const auto views = SyntheticViews(target, truth, 5, 0.2, 4);
   const IntrinsicsResult r =
@@ -110,7 +110,7 @@ TEST(Intrinsics, FewViewsHoldK3AtZero) {
 }
 
 TEST(Intrinsics, OptionsMapOntoOpenCvsFlags) {
-  const Target target = Chessboard();
+  const Target target = IntrinsicsChessboard();
   const CameraModel truth = TestCamera();
   const std::vector<TargetObservation> views =
       Observations(SyntheticViews(target, truth, 12, 0.2, 5));
@@ -165,7 +165,7 @@ TEST(Intrinsics, PartialViewsOfACharucoBoard) {
 }
 
 TEST(Intrinsics, RejectsBadInputWithAClearStatus) {
-  const Target target = Chessboard();
+  const Target target = IntrinsicsChessboard();
   const CameraModel truth = TestCamera();
   std::vector<TargetObservation> views =
       Observations(SyntheticViews(target, truth, 4, 0.2, 7));

@@ -38,7 +38,7 @@ bool ImagePipelineOptions::IsValid(std::string* error) const {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoRms = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMinStations = 3;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -393,8 +393,8 @@ ImageCalibrationResult Steps2To6(const ImageDataset& dataset, const std::vector<
     const StationRefinement& r = refined.stations[i];
     s.used = r.used && reasons[i].empty();
     s.reason = !reasons[i].empty() ? reasons[i] : r.used ? "" : r.reason;
-    s.reprojection_rms_px = r.num_points > 0 ? r.rms_px : kNaN;
-    s.holdout_rms_px = kNaN;
+    s.reprojection_rms_px = r.num_points > 0 ? r.rms_px : kNoRms;
+    s.holdout_rms_px = kNoRms;
     if (poses[i].ok()) {
       s.camera_from_target = poses[i].camera_from_target;
       s.pnp_rms_px = poses[i].rms_px;

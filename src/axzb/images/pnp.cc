@@ -14,7 +14,7 @@
 namespace axzb {
 namespace {
 
-PnPResult Failure(Status status, const std::string& message) {
+PnPResult PnPFailure(Status status, const std::string& message) {
   PnPResult r;
   r.status = status;
   r.message = message;
@@ -40,16 +40,16 @@ double Spread(const std::vector<cv::Point3d>& object) {
 PnPResult EstimateCameraFromTarget(const Target& target, const TargetObservation& observation,
                                    const CameraModel& camera) {
   std::string error;
-  if (!target.IsValid(&error)) return Failure(Status::kInvalidInput, error);
-  if (!camera.IsValid(&error)) return Failure(Status::kInvalidInput, error);
+  if (!target.IsValid(&error)) return PnPFailure(Status::kInvalidInput, error);
+  if (!camera.IsValid(&error)) return PnPFailure(Status::kInvalidInput, error);
   const Check check =
       internal::CheckObservation(target, observation, kPnPMinPoints, "observation");
-  if (!check.ok()) return Failure(check.status, check.message);
+  if (!check.ok()) return PnPFailure(check.status, check.message);
 
   const std::vector<Eigen::Vector3d> points = target.Points();
   const internal::Correspondences c = internal::MakeCorrespondences(points, observation);
   if (Spread(c.object) < 1e-9) {
-    return Failure(Status::kDegenerate,
+    return PnPFailure(Status::kDegenerate,
                    "observation: the observed points lie on one line; the pose is not determined");
   }
   std::vector<Eigen::Vector3d> observed;
@@ -64,11 +64,11 @@ PnPResult EstimateCameraFromTarget(const Target& target, const TargetObservation
   try {
     cv::solvePnPGeneric(c.object, c.image, K, dist, rvecs, tvecs, false, cv::SOLVEPNP_IPPE);
   } catch (const cv::Exception& e) {
-    return Failure(Status::kNoConvergence,
+    return PnPFailure(Status::kNoConvergence,
                    "observation: cv::solvePnPGeneric failed: " + internal::OpenCvMessage(e));
   }
 
-  PnPResult best = Failure(Status::kDegenerate,
+  PnPResult best = PnPFailure(Status::kDegenerate,
                            "observation: no pose puts every observed point in front of the camera");
   std::vector<double> rms_of;
   std::vector<Rigid3> pose_of;

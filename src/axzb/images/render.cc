@@ -13,11 +13,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "axzb/core/random.h"
+#include "axzb/core/so3.h"  // kPi
 
 namespace axzb {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // What the target plane shows at a point: one of three levels.
 enum Level : uint8_t { kBlack = 0, kWhite = 1, kBackground = 2 };

@@ -7,10 +7,10 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "axzb/core/so3.h"  // kPi
+
 namespace axzb {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 CameraModel Camera(int width, int height, std::vector<double> dist = {}) {
   CameraModel c;

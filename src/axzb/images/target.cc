@@ -40,7 +40,7 @@ constexpr std::pair<TargetType, const char*> kTypeNames[] = {
     {TargetType::kAsymmetricCircleGrid, "acircles"},
 };
 
-std::string Number(double v) {
+std::string FormatNumber(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%g", v);
   return buffer;
@@ -143,11 +143,11 @@ std::vector<Eigen::Vector3d> Target::Points() const {
 std::string Target::Describe() const {
   if (type == TargetType::kCharuco) {
     return "charuco " + std::to_string(squares_x) + " x " + std::to_string(squares_y) +
-           " squares, square " + Number(square) + ", marker " + Number(marker) + ", " + dictionary;
+           " squares, square " + FormatNumber(square) + ", marker " + FormatNumber(marker) + ", " + dictionary;
   }
   return std::string(TargetTypeToString(type)) + " " + std::to_string(cols) + " x " +
          std::to_string(rows) + ", " + (type == TargetType::kChessboard ? "square " : "spacing ") +
-         Number(square);
+         FormatNumber(square);
 }
 
 }  // namespace axzb

@@ -9,7 +9,7 @@
 namespace axzb {
 namespace {
 
-double Square(double x) { return x * x; }
+double Sq(double x) { return x * x; }
 
 // Isotropic noise on A with the floor every estimate shares: a zero part is
 // floored relative to the other through the data's length scale (and
@@ -78,16 +78,16 @@ NoiseModel FloorNoise(const NoiseModel& noise, double length) {
 }
 
 RowNoise RowNoiseOf(const NoiseModel& noise, double tx_norm) {
-  const double ra2 = Square(noise.A.rotation_rad);
+  const double ra2 = Sq(noise.A.rotation_rad);
   RowNoise row;
-  row.rotation = 2.0 / 3.0 * (ra2 + Square(noise.B.rotation_rad));
-  row.translation = Square(noise.A.translation) + Square(noise.B.translation) +
-                    2.0 / 3.0 * ra2 * Square(tx_norm);
+  row.rotation = 2.0 / 3.0 * (ra2 + Sq(noise.B.rotation_rad));
+  row.translation = Sq(noise.A.translation) + Sq(noise.B.translation) +
+                    2.0 / 3.0 * ra2 * Sq(tx_norm);
   return row;
 }
 
 std::optional<double> BalanceLength(const RowNoise& row, double length_scale) {
-  if (!(row.rotation > 1e-24 && row.translation > 1e-24 * Square(length_scale))) return std::nullopt;
+  if (!(row.rotation > 1e-24 && row.translation > 1e-24 * Sq(length_scale))) return std::nullopt;
   return std::clamp(std::sqrt(row.translation / row.rotation), 1e-4 * length_scale,
                     1e4 * length_scale);
 }

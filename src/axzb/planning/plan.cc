@@ -20,7 +20,7 @@ namespace {
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 
-Check Invalid(const std::string& message) { return Check::Fail(Status::kInvalidInput, message); }
+Check InvalidInput(const std::string& message) { return Check::Fail(Status::kInvalidInput, message); }
 
 Vector12d NormalizingScales(const NoiseScale& s) {
   Vector12d d;
@@ -287,14 +287,14 @@ StatusOr<Plan> PlanStations(const PlanInput& input, const PlanOptions& options) 
   if (check.ok()) check = CheckRigid(input.Z, "Z");
   if (check.ok()) check = CheckNoise(input.noise);
   if (check.ok() && !HasNoiseScale(input.noise)) {
-    check = Invalid("noise: the planner needs a noise model with at least one level above zero");
+    check = InvalidInput("noise: the planner needs a noise model with at least one level above zero");
   }
   if (check.ok() && !input.pairs.empty()) check = CheckPairs(input.pairs, 1);
   for (size_t i = 0; check.ok() && i < input.candidates.size(); ++i) {
     check = CheckRigid(input.candidates[i], "candidates[" + std::to_string(i) + "]");
   }
   if (check.ok() && input.candidates.size() < static_cast<size_t>(options.count)) {
-    check = Invalid("candidates: " + std::to_string(input.candidates.size()) +
+    check = InvalidInput("candidates: " + std::to_string(input.candidates.size()) +
                     " candidates for " + std::to_string(options.count) + " stations");
   }
   if (!check.ok()) {

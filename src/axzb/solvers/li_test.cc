@@ -50,7 +50,7 @@ DenseLi SolveDense(const std::vector<PosePair>& pairs) {
 
 // Largest difference, rotations in radians, translations relative to the
 // data's scale.
-double Difference(const Solution<LiSummary>& r, const DenseLi& d, double scale) {
+double DenseDifference(const Solution<LiSummary>& r, const DenseLi& d, double scale) {
   return std::max({RotationAngle(r.X.rotation, d.X.rotation),
                    RotationAngle(r.Z.rotation, d.Z.rotation),
                    TranslationError(r.X, d.X) / scale, TranslationError(r.Z, d.Z) / scale});
@@ -89,8 +89,8 @@ TEST(Li, NormalEquationsMatchTheDenseLeastSquares) {
         const auto a = SolveLi(sim.problem);
         const auto b = SolveLi(sim.problem, no_refinement);
         ASSERT_TRUE(a.ok() && b.ok()) << a.message << b.message;
-        refined = std::max(refined, Difference(a, dense, scale));
-        plain = std::max(plain, Difference(b, dense, scale));
+        refined = std::max(refined, DenseDifference(a, dense, scale));
+        plain = std::max(plain, DenseDifference(b, dense, scale));
       }
     }
   }
