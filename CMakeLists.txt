@@ -26,6 +26,8 @@ set(AXZB_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,und
 option(AXZB_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 
 include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(AxzbBuild)  # unity batches and precompiled headers
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -47,10 +49,13 @@ if(AXZB_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "AXZB_BUILD_FUZZERS needs clang: -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  # Coverage instrumentation and sanitizers everywhere; fuzz/ links libFuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+  # Sanitizers everywhere; libFuzzer's coverage instrumentation only where the
+  # harnesses run (the libraries, src/axzb, and fuzz/, which links libFuzzer):
+  # the tests and the CLI are not fuzzed, and compile faster without it.
+  add_compile_options(-fsanitize=address,undefined
                       -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  set(AXZB_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)
 endif()
 
 add_subdirectory(src/axzb)
@@ -94,6 +99,21 @@ endif()
 
 if(AXZB_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# Build.UnityNames: no two .cc files of a target define the same file-local
+# name, so that any of them can share a unity batch (cmake/AxzbBuild.cmake).
+if(AXZB_BUILD_TESTS)
+  find_program(AXZB_CTAGS ctags)
+  find_program(AXZB_PYTHON3 python3)
+  get_property(AXZB_UNITY_LISTS GLOBAL PROPERTY AXZB_UNITY_SOURCE_LISTS)
+  if(AXZB_CTAGS AND AXZB_PYTHON3)
+    add_test(NAME Build.UnityNames
+      COMMAND ${AXZB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/unity_names.py ${AXZB_UNITY_LISTS})
+    set_tests_properties(Build.UnityNames PROPERTIES ENVIRONMENT "AXZB_CTAGS=${AXZB_CTAGS}")
+  else()
+    message(STATUS "axzb: Build.UnityNames needs universal-ctags and python3 (scripts/setup.sh installs them)")
+  endif()
 endif()
 
 # Package config so that find_package(axzb) works after cmake --install.

@@ -15,6 +15,12 @@ if(AXZB_WITH_OPENCV)
   target_compile_definitions(axzb_tests PRIVATE AXZB_WITH_OPENCV=1)
 endif()
 target_compile_definitions(axzb_tests PRIVATE AXZB_SHARED_DATA_DIR="${AXZB_SHARED_DATA_DIR}")
+axzb_precompile(axzb_tests <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <opencv2/core.hpp>)
+# Their many image helpers (Render, Chessboard, Charuco, Realistic, ...)
+# share names with other image tests': each is compiled on its own.
+axzb_no_unity(${PROJECT_SOURCE_DIR}/src/axzb/images/detect_test.cc
+              ${PROJECT_SOURCE_DIR}/src/axzb/images/pipeline_test.cc)
+axzb_unity_sources(axzb_tests)
 gtest_discover_tests(axzb_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(axzb_cli_tests cli_test.cc)
@@ -24,6 +30,7 @@ target_compile_definitions(axzb_cli_tests PRIVATE
   AXZB_CLI_PATH="$<TARGET_FILE:axzb_cli>"
   AXZB_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(axzb_cli_tests axzb_cli)
+axzb_unity_sources(axzb_cli_tests)
 gtest_discover_tests(axzb_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The install prefix holds only public headers, and each compiles alone.

@@ -28,6 +28,7 @@ target_include_directories(axzb PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(axzb PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres Threads::Threads)
 target_compile_features(axzb PUBLIC cxx_std_17)
+axzb_precompile(axzb <Eigen/Dense> <ceres/ceres.h> <string> <vector>)
 
 axzb_layer_sources(AXZB_SIMULATION_SOURCES simulation)
 add_library(axzb_simulation ${AXZB_SIMULATION_SOURCES})
@@ -41,6 +42,7 @@ add_library(axzb::images ALIAS axzb_images)
 set_target_properties(axzb_images PROPERTIES EXPORT_NAME images)
 target_include_directories(axzb_images PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(axzb_images PUBLIC axzb ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
+axzb_precompile(axzb_images <Eigen/Dense> <ceres/ceres.h> <opencv2/core.hpp> <opencv2/imgproc.hpp>)
 
 axzb_layer_sources(AXZB_PLANNING_SOURCES planning)
 add_library(axzb_planning ${AXZB_PLANNING_SOURCES})
@@ -54,6 +56,15 @@ add_library(axzb::app ALIAS axzb_app)
 set_target_properties(axzb_app PROPERTIES EXPORT_NAME app)
 target_link_libraries(axzb_app PUBLIC axzb axzb_simulation axzb_images axzb_planning
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> yaml-cpp Threads::Threads)
+axzb_precompile(axzb_app <Eigen/Dense> <nlohmann/json.hpp> <opencv2/core.hpp>)
+# plan_io.cc and image_dataset_io.cc each define their own Fail<T>.
+axzb_no_unity(app/plan_io.cc)
+
+foreach(layer axzb axzb_simulation axzb_images axzb_planning axzb_app)
+  # libFuzzer's coverage instrumentation (sanitizer build only; top level)
+  target_compile_options(${layer} PRIVATE ${AXZB_FUZZ_COVERAGE})
+  axzb_unity_sources(${layer})
+endforeach()
 
 install(TARGETS axzb axzb_simulation axzb_images axzb_planning axzb_app EXPORT axzbTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,0 +1,56 @@
+# How the tree is compiled quickly (scripts/setup.sh and
+# scripts/build_sanitized.sh turn these on; a plain `cmake -S . -B b` builds
+# every .cc on its own, as before):
+#
+# - Unity build: -DCMAKE_UNITY_BUILD=ON compiles the .cc files of each target
+#   in batches of AXZB_UNITY_BATCH_SIZE, one translation unit per batch, so
+#   that Eigen, Ceres, OpenCV, CLI11, nlohmann-json and GoogleTest are parsed
+#   once per batch instead of once per file. The rule it needs of every .cc
+#   file: a name with internal linkage (in an anonymous namespace, or
+#   `static` at namespace scope: a helper function, a constant, a struct, a
+#   type alias to another type) or a macro must not be defined by a second
+#   .cc of the same target. Give such a helper a name of its own file (e.g.
+#   PnPFailure, not Failure). The test Build.UnityNames
+#   (cmake/unity_names.py, universal-ctags) checks every pair of files of
+#   every target, whichever batch they fall in; a file that cannot follow the
+#   rule is kept out with axzb_no_unity(file...).
+# - Precompiled headers: -DAXZB_PRECOMPILE_HEADERS=ON precompiles the
+#   third-party headers named in axzb_precompile() for that target.
+
+set(AXZB_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit (CMAKE_UNITY_BUILD=ON)")
+set(CMAKE_UNITY_BUILD_BATCH_SIZE ${AXZB_UNITY_BATCH_SIZE})
+option(AXZB_PRECOMPILE_HEADERS "Precompile the heavy third-party headers of each target" OFF)
+
+# Keeps the given source files (of the calling directory) out of unity batches.
+function(axzb_no_unity)
+  set_source_files_properties(${ARGN} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endfunction()
+
+# Precompiles the given headers (<...> names) for `target` when asked for.
+function(axzb_precompile target)
+  if(AXZB_PRECOMPILE_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+
+# Records the .cc files of `target` that a unity build batches together
+# (every one not kept out with axzb_no_unity), for Build.UnityNames. Call it
+# in the directory that defines the target, after axzb_no_unity.
+function(axzb_unity_sources target)
+  get_target_property(sources ${target} SOURCES)
+  set(listed "")
+  foreach(source ${sources})
+    if(NOT source MATCHES "\\.cc$")
+      continue()
+    endif()
+    get_source_file_property(skip ${source} SKIP_UNITY_BUILD_INCLUSION)
+    if(skip)
+      continue()
+    endif()
+    get_filename_component(path ${source} ABSOLUTE)
+    string(APPEND listed "${path}\n")
+  endforeach()
+  set(list_file ${PROJECT_BINARY_DIR}/unity_sources/${target}.txt)
+  file(WRITE ${list_file} "${listed}")
+  set_property(GLOBAL APPEND PROPERTY AXZB_UNITY_SOURCE_LISTS ${list_file})
+endfunction()
