@@ -4,8 +4,15 @@
 # installed by `cmake --install build --component python --prefix P` into
 # P/${AXZB_PYTHON_INSTALL_DIR} (a venv's site-packages with P = the venv).
 file(GLOB AXZB_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+# No link-time optimisation of the bindings (pybind11_add_module adds -flto
+# unless CMAKE_INTERPROCEDURAL_OPTIMIZATION is set): the work is in the
+# libraries, and LTO compiles these files a second time at link.
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 pybind11_add_module(_axzb MODULE ${AXZB_PYTHON_SOURCES})
 target_link_libraries(_axzb PRIVATE axzb axzb_simulation axzb_images axzb_app)
+axzb_unity_sources(_axzb)
 set(AXZB_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/axzb)
 set_target_properties(_axzb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${AXZB_PYTHON_PACKAGE_DIR})
 
