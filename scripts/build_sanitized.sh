@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Configures and builds ./build-san: clang, AddressSanitizer +
 # UndefinedBehaviorSanitizer on every target, libFuzzer coverage
-# instrumentation, -O1 with line tables (docs/fuzzing.md). It holds the test
-# suite and the fuzz harnesses, so that CI compiles the tree twice in all
-# (./build and this), not three times. Needs clang (scripts/setup.sh).
+# instrumentation on the libraries and the harnesses, -O1 with line tables
+# (docs/fuzzing.md); Ninja and unity batches as ./build (scripts/setup.sh).
+# It holds the test suite and the fuzz harnesses, so that CI compiles the
+# tree twice in all (./build and this), not three times. Needs clang
+# (scripts/setup.sh).
 # Usage: scripts/build_sanitized.sh [TARGET...]   (default: everything)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON)
+# A new build folder uses Ninja; one made before keeps its generator.
+[ -f build-san/CMakeCache.txt ] || options+=(-G Ninja)
+CC=clang CXX=clang++ cmake -S . -B build-san "${options[@]}" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DAXZB_BUILD_FUZZERS=ON -DAXZB_BUILD_BENCHMARKS=OFF -DAXZB_BUILD_PYTHON=OFF >/dev/null
 if [ $# -gt 0 ]; then

@@ -1,14 +1,25 @@
 #!/usr/bin/env bash
 # Installs the Debian packages axzb needs (only those missing), then
-# configures and builds it in ./build. Safe to run again.
+# configures and builds it in ./build: Release, Ninja, unity batches
+# (cmake/AxzbBuild.cmake). Safe to run again.
+# Usage: scripts/setup.sh          everything: library, CLI, tests, benchmarks,
+#                                  Python package (and clang for build-san)
+#        scripts/setup.sh --demo   only what `build/axzb demo` needs: the
+#                                  libraries and the CLI (scripts/run.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+mode=${1:-all}
 
-packages=(build-essential cmake libeigen3-dev libceres-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev
-          nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
-          libbenchmark-dev python3-matplotlib
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv python3-venv
-          clang libclang-rt-14-dev)  # clang: the fuzzing build
+# The library and the CLI.
+packages=(build-essential cmake ninja-build libeigen3-dev libceres-dev libopencv-dev libopencv-contrib-dev
+          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev)
+if [ "$mode" != "--demo" ]; then
+  # The tests, the benchmarks, the Python package; clang for the sanitizer
+  # and fuzzing build; universal-ctags for the test Build.UnityNames.
+  packages+=(libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib
+             pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv python3-venv
+             clang libclang-rt-14-dev universal-ctags)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
@@ -21,5 +32,17 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc)"
+options=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON)
+# A new build folder uses Ninja; one made before keeps its generator.
+[ -f build/CMakeCache.txt ] || options+=(-G Ninja)
+targets=()
+if [ "$mode" = "--demo" ]; then
+  targets=(--target axzb_cli)
+  # A new build folder for the demo alone needs neither GoogleTest nor Google
+  # Benchmark (the Python package is built only if pybind11 is there).
+  [ -f build/CMakeCache.txt ] || options+=(-DAXZB_BUILD_TESTS=OFF -DAXZB_BUILD_BENCHMARKS=OFF)
+else
+  options+=(-DAXZB_BUILD_TESTS=ON -DAXZB_BUILD_BENCHMARKS=ON)
+fi
+cmake -S . -B build "${options[@]}" >/dev/null
+cmake --build build -j"$(nproc)" "${targets[@]}"
