@@ -28,19 +28,28 @@ KINDS = {"function", "class", "struct", "union", "enum", "typedef", "variable", 
 ANON = re.compile(r"__anon[0-9a-f]+")
 
 
-def internal_names(path):
-    """(scope, name, kind) of every file-scope name with internal linkage in `path`."""
+def ctags(paths):
+    """The tags of `paths`, one ctags run, by path."""
     out = subprocess.run(
-        [os.environ.get("AXZB_CTAGS", "ctags"), "--output-format=json", "--languages=C++", "--language-force=C++",
-         "--kinds-C++=+A", "--fields=+sSKZEf", "-o", "-", path],
+        [os.environ.get("AXZB_CTAGS", "ctags"), "--output-format=json", "--language-force=C++",
+         "--kinds-C++=+Apx", "--fields=+sSKZEf", "-o", "-"] + sorted(paths),
         check=True, capture_output=True, text=True).stdout
-    names = set()
+    tags = collections.defaultdict(list)
     for line in out.splitlines():
         tag = json.loads(line)
-        if tag.get("_type") != "tag" or tag.get("kind") not in KINDS:
+        if tag.get("_type") == "tag":
+            tags[tag["path"]].append(tag)
+    return tags
+
+
+def internal_names(tags):
+    """(scope, name, kind, alias) of every file-scope name with internal linkage."""
+    names = set()
+    for tag in tags:
+        if tag.get("kind") not in KINDS:
             continue
         name = tag["name"]
-        if name.startswith("__anon") or name == "TEST" or name == "TEST_F" or name == "TEST_P":
+        if name.startswith("__anon") or name in ("TEST", "TEST_F", "TEST_P"):
             continue
         scope = tag.get("scope", "")
         scope_kind = tag.get("scopeKind", "")
@@ -71,21 +80,17 @@ def header_names(root):
             headers += [os.path.join(folder, f) for f in files if f.endswith(".h")]
     if not headers:
         return {}
-    out = subprocess.run(
-        [os.environ.get("AXZB_CTAGS", "ctags"), "--output-format=json", "--language-force=C++",
-         "--kinds-C++=+px", "--fields=+sSKZEf", "-o", "-"] + sorted(headers),
-        check=True, capture_output=True, text=True).stdout
     names = {}
-    for line in out.splitlines():
-        tag = json.loads(line)
-        if tag.get("_type") != "tag" or tag.get("scopeKind", "namespace") != "namespace":
-            continue
-        if tag.get("kind") not in KINDS | {"prototype", "externvar"} or tag["kind"] == "macro":
-            continue
-        scope = tag.get("scope", "")
-        if "__anon" in scope or tag["name"].startswith("__anon"):
-            continue
-        names.setdefault((scope, tag["name"]), os.path.relpath(tag["path"], root))
+    for tags in ctags(headers).values():
+        for tag in tags:
+            if tag.get("scopeKind", "namespace") != "namespace":
+                continue
+            if tag.get("kind") not in KINDS | {"prototype", "externvar"} or tag["kind"] == "macro":
+                continue
+            scope = tag.get("scope", "")
+            if "__anon" in scope or tag["name"].startswith("__anon"):
+                continue
+            names.setdefault((scope, tag["name"]), os.path.relpath(tag["path"], root))
     return names
 
 
@@ -117,12 +122,16 @@ def main(lists):
     clashes = []
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     public = header_names(root)
+    targets = {}
     for list_file in lists:
         with open(list_file) as f:
-            files = [s for s in re.split(r"[;\n]", f.read()) if s.strip().endswith(".cc")]
+            targets[list_file] = sorted({s.strip() for s in re.split(r"[;\n]", f.read())
+                                         if s.strip().endswith(".cc")})
+    tags = ctags({p for files in targets.values() for p in files})
+    for list_file, files in targets.items():
         where = collections.defaultdict(list)
-        for path in sorted(set(files)):
-            for scope, name, kind, same in internal_names(path):
+        for path in files:
+            for scope, name, kind, same in internal_names(tags.get(path, [])):
                 key = name if kind == "macro" else (scope.replace("{anonymous}::", "")
                                                     .replace("::{anonymous}", "")
                                                     .replace("{anonymous}", ""), name)
