@@ -16,10 +16,16 @@
 #   rule is kept out with axzb_no_unity(file...).
 # - Precompiled headers: -DAXZB_PRECOMPILE_HEADERS=ON precompiles the
 #   third-party headers named in axzb_precompile() for that target.
+# - AXZB_TEST_CXX_FLAGS: compile flags for the test binaries and the CLI
+#   only, after the build type's. scripts/build_sanitized.sh passes -O0:
+#   under ASan + UBSan at -O1 the test files took twice the compile time of
+#   -O0, and the code they test (the libraries) stays at -O1.
 
 set(AXZB_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit (CMAKE_UNITY_BUILD=ON)")
 set(CMAKE_UNITY_BUILD_BATCH_SIZE ${AXZB_UNITY_BATCH_SIZE})
 option(AXZB_PRECOMPILE_HEADERS "Precompile the heavy third-party headers of each target" OFF)
+set(AXZB_TEST_CXX_FLAGS "" CACHE STRING "Compile flags for the test binaries and the CLI only (e.g. -O0)")
+separate_arguments(AXZB_TEST_CXX_FLAGS_LIST UNIX_COMMAND "${AXZB_TEST_CXX_FLAGS}")
 
 # Keeps the given source files (of the calling directory) out of unity batches.
 function(axzb_no_unity)

@@ -21,6 +21,7 @@ axzb_precompile(axzb_tests <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <opencv
 axzb_no_unity(${PROJECT_SOURCE_DIR}/src/axzb/images/detect_test.cc
               ${PROJECT_SOURCE_DIR}/src/axzb/images/pipeline_test.cc)
 axzb_unity_sources(axzb_tests)
+target_compile_options(axzb_tests PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
 gtest_discover_tests(axzb_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(axzb_cli_tests cli_test.cc)
@@ -31,6 +32,7 @@ target_compile_definitions(axzb_cli_tests PRIVATE
   AXZB_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(axzb_cli_tests axzb_cli)
 axzb_unity_sources(axzb_cli_tests)
+target_compile_options(axzb_cli_tests PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
 gtest_discover_tests(axzb_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The install prefix holds only public headers, and each compiles alone.
