@@ -27,7 +27,7 @@ option(AXZB_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only)" 
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
-include(AxzbBuild)  # unity batches and precompiled headers
+include(AxzbBuild)  # unity batches, the sanitizer build's test flags
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

@@ -9,13 +9,13 @@
 #   file: a name with internal linkage (in an anonymous namespace, or
 #   `static` at namespace scope: a helper function, a constant, a struct, a
 #   type alias to another type) or a macro must not be defined by a second
-#   .cc of the same target. Give such a helper a name of its own file (e.g.
-#   PnPFailure, not Failure). The test Build.UnityNames
+#   .cc of the same target, nor repeat a name that a project header declares
+#   in the same namespace (render.cc's own kPi was ambiguous with axzb::kPi
+#   of core/so3.h, which another file of its batch includes). Give such a
+#   helper a name of its own file (e.g. PnPFailure, not Failure). The test Build.UnityNames
 #   (cmake/unity_names.py, universal-ctags) checks every pair of files of
 #   every target, whichever batch they fall in; a file that cannot follow the
 #   rule is kept out with axzb_no_unity(file...).
-# - Precompiled headers: -DAXZB_PRECOMPILE_HEADERS=ON precompiles the
-#   third-party headers named in axzb_precompile() for that target.
 # - AXZB_TEST_CXX_FLAGS: compile flags for the test binaries and the CLI
 #   only, after the build type's. scripts/build_sanitized.sh passes -O0:
 #   under ASan + UBSan at -O1 the test files took twice the compile time of
@@ -23,20 +23,12 @@
 
 set(AXZB_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit (CMAKE_UNITY_BUILD=ON)")
 set(CMAKE_UNITY_BUILD_BATCH_SIZE ${AXZB_UNITY_BATCH_SIZE})
-option(AXZB_PRECOMPILE_HEADERS "Precompile the heavy third-party headers of each target" OFF)
 set(AXZB_TEST_CXX_FLAGS "" CACHE STRING "Compile flags for the test binaries and the CLI only (e.g. -O0)")
 separate_arguments(AXZB_TEST_CXX_FLAGS_LIST UNIX_COMMAND "${AXZB_TEST_CXX_FLAGS}")
 
 # Keeps the given source files (of the calling directory) out of unity batches.
 function(axzb_no_unity)
   set_source_files_properties(${ARGN} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-endfunction()
-
-# Precompiles the given headers (<...> names) for `target` when asked for.
-function(axzb_precompile target)
-  if(AXZB_PRECOMPILE_HEADERS)
-    target_precompile_headers(${target} PRIVATE ${ARGN})
-  endif()
 endfunction()
 
 # Records the .cc files of `target` that a unity build batches together

@@ -15,7 +15,6 @@ if(AXZB_WITH_OPENCV)
   target_compile_definitions(axzb_tests PRIVATE AXZB_WITH_OPENCV=1)
 endif()
 target_compile_definitions(axzb_tests PRIVATE AXZB_SHARED_DATA_DIR="${AXZB_SHARED_DATA_DIR}")
-axzb_precompile(axzb_tests <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <opencv2/core.hpp>)
 # Their many image helpers (Render, Chessboard, Charuco, Realistic, ...)
 # share names with other image tests': each is compiled on its own.
 axzb_no_unity(${PROJECT_SOURCE_DIR}/src/axzb/images/detect_test.cc

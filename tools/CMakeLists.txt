@@ -3,7 +3,6 @@ add_executable(axzb_cli ${AXZB_CLI_SOURCES})
 set_target_properties(axzb_cli PROPERTIES OUTPUT_NAME axzb
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(axzb_cli PRIVATE axzb axzb_simulation axzb_app CLI11::CLI11)
-axzb_precompile(axzb_cli <CLI/CLI.hpp> <Eigen/Dense> <opencv2/core.hpp>)
 install(TARGETS axzb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # axzb study draws its plots with scripts/plot_study.py: installed to
 # share/axzb/, found there relative to the binary, else in this source tree

@@ -28,7 +28,6 @@ target_include_directories(axzb PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(axzb PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres Threads::Threads)
 target_compile_features(axzb PUBLIC cxx_std_17)
-axzb_precompile(axzb <Eigen/Dense> <ceres/ceres.h> <string> <vector>)
 
 axzb_layer_sources(AXZB_SIMULATION_SOURCES simulation)
 add_library(axzb_simulation ${AXZB_SIMULATION_SOURCES})
@@ -42,7 +41,6 @@ add_library(axzb::images ALIAS axzb_images)
 set_target_properties(axzb_images PROPERTIES EXPORT_NAME images)
 target_include_directories(axzb_images PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(axzb_images PUBLIC axzb ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
-axzb_precompile(axzb_images <Eigen/Dense> <ceres/ceres.h> <opencv2/core.hpp> <opencv2/imgproc.hpp>)
 
 axzb_layer_sources(AXZB_PLANNING_SOURCES planning)
 add_library(axzb_planning ${AXZB_PLANNING_SOURCES})
@@ -56,7 +54,6 @@ add_library(axzb::app ALIAS axzb_app)
 set_target_properties(axzb_app PROPERTIES EXPORT_NAME app)
 target_link_libraries(axzb_app PUBLIC axzb axzb_simulation axzb_images axzb_planning
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> yaml-cpp Threads::Threads)
-axzb_precompile(axzb_app <Eigen/Dense> <nlohmann/json.hpp> <opencv2/core.hpp>)
 # plan_io.cc and image_dataset_io.cc each define their own Fail<T>.
 axzb_no_unity(app/plan_io.cc)
 
