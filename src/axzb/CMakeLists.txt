@@ -69,6 +69,12 @@ set_target_properties(axzb_app PROPERTIES EXPORT_NAME app)
 target_link_libraries(axzb_app PUBLIC axzb axzb_planning axzb_simulation axzb_images axzb_candidates
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> yaml-cpp Threads::Threads)
 
+foreach(layer axzb axzb_simulation axzb_images axzb_planning axzb_candidates axzb_app)
+  # libFuzzer's coverage instrumentation (sanitizer build only; top level)
+  target_compile_options(${layer} PRIVATE ${AXZB_FUZZ_COVERAGE})
+  axzb_unity_sources(${layer})
+endforeach()
+
 install(TARGETS axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app EXPORT axzbTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

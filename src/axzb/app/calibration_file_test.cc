@@ -13,11 +13,11 @@ namespace {
 
 using nlohmann::json;
 
-Simulation Data(int n, uint64_t seed) { return testing::PaperData(n, NoiseCase::kOnBoth, seed); }
+Simulation CalibrationData(int n, uint64_t seed) { return testing::PaperData(n, NoiseCase::kOnBoth, seed); }
 
 // update's output is a calibration file that check and update read back.
 TEST(CalibrationFile, UpdatesOutputReadsBack) {
-  StatusOr<IncrementalCalibration> state = IncrementalCalibration::Start(Data(15, 3).problem);
+  StatusOr<IncrementalCalibration> state = IncrementalCalibration::Start(CalibrationData(15, 3).problem);
   ASSERT_TRUE(state.ok()) << state.check.message;
   const std::string text = IncrementalToJson(state.value, 15);
   const StatusOr<CalibrationFile> file = ParseCalibrationJson(text, "cal.json");
@@ -27,13 +27,13 @@ TEST(CalibrationFile, UpdatesOutputReadsBack) {
   EXPECT_DOUBLE_EQ(file.value.noise->A.translation, state.value.noise().A.translation);
   ASSERT_TRUE(file.value.covariance.has_value());
   const StatusOr<UpdateInput> input =
-      ParseUpdateInput(text, "cal.json", SimulationToJson(Data(4, 5), SimulationOptions()), "new.json");
+      ParseUpdateInput(text, "cal.json", SimulationToJson(CalibrationData(4, 5), SimulationOptions()), "new.json");
   ASSERT_TRUE(input.ok()) << input.check.message;
   EXPECT_EQ(input.value.pairs.size(), 4u);
 }
 
 TEST(CalibrationFile, ErrorsNameTheFileAndTheKey) {
-  json doc = json::parse(IncrementalToJson(IncrementalCalibration::Start(Data(10, 4).problem).value, 10));
+  json doc = json::parse(IncrementalToJson(IncrementalCalibration::Start(CalibrationData(10, 4).problem).value, 10));
   const auto update_fails = [](const json& d, const std::string& expected) {
     const StatusOr<UpdateInput> input = ParseUpdateInput(d.dump(), "cal.json", "{\"pairs\": []}", "new.json");
     EXPECT_FALSE(input.ok());
@@ -57,8 +57,8 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheKey) {
 // check's input: DATA's noise model wins, else the calibration's; the unit
 // is the calibration's, else DATA's; no covariance is a warning.
 TEST(CheckInput, TheNoiseModelTheUnitAndTheWarning) {
-  json calibration = json::parse(IncrementalToJson(IncrementalCalibration::Start(Data(10, 6).problem).value, 10));
-  json data = json::parse(SimulationToJson(Data(5, 7), SimulationOptions()));
+  json calibration = json::parse(IncrementalToJson(IncrementalCalibration::Start(CalibrationData(10, 6).problem).value, 10));
+  json data = json::parse(SimulationToJson(CalibrationData(5, 7), SimulationOptions()));
   DriftOptions options;
   options.alpha = 0.05;
   StatusOr<CheckInput> input = ParseCheckInput(calibration.dump(), "cal.json", data.dump(), "new.json", options);

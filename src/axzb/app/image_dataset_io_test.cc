@@ -59,7 +59,7 @@ class DatasetIo : public ::testing::Test {
   fs::path dir_;
 };
 
-json Matrix(const Rigid3& t) {
+json RobotJson(const Rigid3& t) {
   json rows = json::array();
   const Eigen::Matrix4d m = t.ToMatrix();
   for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
@@ -78,7 +78,7 @@ json Manifest(int stations = 3) {
   doc["stations"] = json::array();
   for (int i = 0; i < stations; ++i) {
     doc["stations"].push_back(
-        {{"image", "images/" + std::to_string(i) + ".png"}, {"robot", Matrix(Pose(i))}});
+        {{"image", "images/" + std::to_string(i) + ".png"}, {"robot", RobotJson(Pose(i))}});
   }
   return doc;
 }
@@ -176,7 +176,7 @@ TEST_F(DatasetIo, ManifestWithEveryTargetTypeAndBothSetups) {
       doc["setup"] = setup;
       doc["target"] = target;
       doc["units"] = "mm";
-      doc["truth"] = {{"X", Matrix(Pose(7))}};
+      doc["truth"] = {{"X", RobotJson(Pose(7))}};
       const std::string path = Write("m.json", doc.dump());
       const StatusOr<ImageDataset> r = ReadImageDataset(path);
       ASSERT_TRUE(r.ok()) << r.check.message;
@@ -225,7 +225,7 @@ TEST_F(DatasetIo, ManifestCameraRobotConventionAndPaths) {
   // flange_from_base: every robot matrix is the inverse of the flange pose.
   json inverse = Manifest();
   inverse["robot_convention"] = "flange_from_base";
-  for (int i = 0; i < 3; ++i) inverse["stations"][i]["robot"] = Matrix(Pose(i).Inverse());
+  for (int i = 0; i < 3; ++i) inverse["stations"][i]["robot"] = RobotJson(Pose(i).Inverse());
   r = ParseImageManifestJson(inverse.dump(), "");
   ASSERT_TRUE(r.ok()) << r.check.message;
   for (int i = 0; i < 3; ++i) {

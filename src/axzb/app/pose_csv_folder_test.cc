@@ -18,7 +18,6 @@
 namespace axzb {
 namespace {
 
-namespace fs = std::filesystem;
 
 // A row w,x,y,z,px,py,pz of a pose.
 std::string Row(const Rigid3& pose, const char* separator = ",") {
@@ -34,11 +33,11 @@ class PoseCsvFolder : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("axzb_pose_csv_" + std::to_string(getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = std::filesystem::temp_directory_path() / ("axzb_pose_csv_" + std::to_string(getpid()) + "_" + info->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
 
   void Write(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name, std::ios::binary) << text;
@@ -65,7 +64,7 @@ class PoseCsvFolder : public ::testing::Test {
     return p.check.message;
   }
 
-  fs::path dir_;
+  std::filesystem::path dir_;
 };
 
 CellSimulation SmallCell() {

@@ -60,7 +60,7 @@ Check Validate(const Problem& problem, const CalibrateOptions& options) {
 }
 
 // Conventions applied, rotations snapped (steps 2 and 3).
-Problem Prepare(const Problem& problem, const CalibrateOptions& options) {
+Problem PrepareForSolve(const Problem& problem, const CalibrateOptions& options) {
   Problem prepared = problem;
   for (PosePair& pair : prepared.pairs) {
     if (options.invert_A) pair.A = pair.A.Inverse();
@@ -167,7 +167,7 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
     result = check;
     return report;
   }
-  const Problem prepared = Prepare(problem, options);
+  const Problem prepared = PrepareForSolve(problem, options);
   const Check observable =
       CheckObservable(prepared.pairs, internal::ObservabilityTolerance(options.method, options.solver));
   if (!observable.ok()) {

@@ -46,7 +46,7 @@ bool DiagnosticsOptions::IsValid(std::string* error) const {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kInfinite = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Fmt(const char* format, double v) {
@@ -63,7 +63,7 @@ std::string AxisText(const Eigen::Vector3d& a) {
 
 // A unit vector with its largest component positive, so that signs of
 // eigenvectors do not depend on the eigen solver.
-Eigen::Vector3d Canonical(const Eigen::Vector3d& v) {
+Eigen::Vector3d CanonicalAxis(const Eigen::Vector3d& v) {
   int k = 0;
   v.cwiseAbs().maxCoeff(&k);
   return v(k) < 0.0 ? Eigen::Vector3d(-v) : v;
@@ -87,8 +87,8 @@ RotationDetermination Determination(const Eigen::Matrix3d& C_w) {
   const double worst = std::max(eig.eigenvalues()(2), 0.0), best = std::max(eig.eigenvalues()(0), 0.0);
   r.worst_sigma_deg = kDegPerRad * std::sqrt(worst);
   r.best_sigma_deg = kDegPerRad * std::sqrt(best);
-  r.worst_axis = Canonical(eig.eigenvectors().col(2));
-  r.ratio = best > 0.0 ? std::sqrt(worst / best) : kInf;
+  r.worst_axis = CanonicalAxis(eig.eigenvectors().col(2));
+  r.ratio = best > 0.0 ? std::sqrt(worst / best) : kInfinite;
   return r;
 }
 
@@ -124,7 +124,7 @@ void MeasureResiduals(const std::vector<PosePair>& pairs, const std::vector<bool
 // characteristic length of the pairs as given.
 double ConventionScore(const Problem& problem, const KroneckerOptions& options, double length) {
   const Solution<KroneckerSummary> fit = internal::KroneckerCore(problem, options);
-  if (!fit.ok()) return kInf;
+  if (!fit.ok()) return kInfinite;
   std::vector<double> s;
   for (const PosePair& pair : problem.pairs) {
     const Vector6d e = PairError(pair, fit.X, fit.Z);
@@ -308,7 +308,7 @@ void RuleConventions(const Problem& problem, const DiagnosticsOptions& options, 
       {"units_A_x100", 'A', nullptr, 100.0},    {"units_A_x0.01", 'A', nullptr, 0.01},
   };
   const Misreading* best = nullptr;
-  double best_score = kInf;
+  double best_score = kInfinite;
   for (const Misreading& m : misreadings) {
     const Problem repaired = Repaired(problem, m);
     const double score = ConventionScore(repaired, options.kronecker, CharacteristicLength(repaired.pairs));

@@ -31,7 +31,7 @@ struct Prepared {
 
 Rigid3 Snapped(const Rigid3& t) { return Rigid3(ProjectToSO3(t.rotation), t.translation); }
 
-Prepared Prepare(const LabelledProblem& problem, const CalibrateOptions& options) {
+Prepared PrepareLabelled(const LabelledProblem& problem, const CalibrateOptions& options) {
   Prepared p;
   p.problem = problem;
   for (LabelledPair& pair : p.problem.pairs) {
@@ -382,7 +382,7 @@ LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
                        " is not available with labelled unknowns (x, z labels): solve once");
   }
   const auto begin = std::chrono::steady_clock::now();
-  const Prepared p = Prepare(problem, options);
+  const Prepared p = PrepareLabelled(problem, options);
   const MeasurementGraph graph = GraphOf(p);
   if (const Check check = CheckUnknowns(p); !check.ok()) return check;
   const StatusOr<MlUnknowns> start = ChainedStart(p, graph, options);

@@ -15,7 +15,7 @@ namespace axzb {
 
 namespace {
 
-Eigen::Vector3d RandomUnit(Rng& rng) {
+Eigen::Vector3d CellRandomUnit(Rng& rng) {
   Eigen::Vector3d v;
   do {
     v = Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
@@ -23,7 +23,7 @@ Eigen::Vector3d RandomUnit(Rng& rng) {
   return v.normalized();
 }
 
-Eigen::Matrix3d RandomRotation(Rng& rng) {
+Eigen::Matrix3d CellRandomRotation(Rng& rng) {
   Eigen::Quaterniond q;
   do {
     q = Eigen::Quaterniond(rng.Gaussian(), rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
@@ -31,9 +31,9 @@ Eigen::Matrix3d RandomRotation(Rng& rng) {
   return q.normalized().toRotationMatrix();
 }
 
-Eigen::Vector3d InBall(double r, Rng& rng) { return r * std::cbrt(rng.Uniform()) * RandomUnit(rng); }
+Eigen::Vector3d CellInBall(double r, Rng& rng) { return r * std::cbrt(rng.Uniform()) * CellRandomUnit(rng); }
 
-bool NonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
+bool CellNonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
 bool Fraction(double v) { return v >= 0.0 && v <= 1.0; }
 
 }  // namespace
@@ -56,12 +56,12 @@ bool CellOptions::IsValid(std::string* error) const {
   if (num_cameras < 1 || num_targets < 1) return fail("at least one camera and one target");
   if (num_cameras > 1000 || num_targets > 1000) return fail("at most 1000 cameras and 1000 targets");
   if (num_stations < 3 || num_stations > 1000000) return fail("the number of stations must be from 3 to 1000000");
-  if (!(NonNegativeFinite(rotation_spread_deg) && rotation_spread_deg <= 180.0 &&
-        NonNegativeFinite(weak_spread_deg) && weak_spread_deg <= 180.0)) {
+  if (!(CellNonNegativeFinite(rotation_spread_deg) && rotation_spread_deg <= 180.0 &&
+        CellNonNegativeFinite(weak_spread_deg) && weak_spread_deg <= 180.0)) {
     return fail("rotation spreads must be from 0 to 180 deg");
   }
-  if (!(NonNegativeFinite(workspace) && workspace_center.allFinite() &&
-        NonNegativeFinite(x_translation) && NonNegativeFinite(z_translation))) {
+  if (!(CellNonNegativeFinite(workspace) && workspace_center.allFinite() &&
+        CellNonNegativeFinite(x_translation) && CellNonNegativeFinite(z_translation))) {
     return fail("sizes must be finite and >= 0");
   }
   if (!(Fraction(pair_fraction) && Fraction(visibility) && Fraction(weak_pair_fraction) &&
@@ -70,7 +70,7 @@ bool CellOptions::IsValid(std::string* error) const {
   }
   if (visibility == 0.0) return fail("visibility must be > 0");
   for (const NoiseLevel& l : {noise.A, noise.B, nonrigid}) {
-    if (!(NonNegativeFinite(l.rotation_rad) && NonNegativeFinite(l.translation))) {
+    if (!(CellNonNegativeFinite(l.rotation_rad) && CellNonNegativeFinite(l.translation))) {
       return fail("noise and non-rigidity levels must be finite and >= 0");
     }
   }
@@ -99,16 +99,16 @@ CellSimulation SimulateCell(const CellOptions& options) {
   problem.x_labels = to_hand ? targets : cameras;
   problem.z_labels = to_hand ? cameras : targets;
   for (size_t k = 0; k < problem.x_labels.size(); ++k) {
-    sim.X_true.emplace_back(RandomRotation(rng), options.x_translation * RandomUnit(rng));
+    sim.X_true.emplace_back(CellRandomRotation(rng), options.x_translation * CellRandomUnit(rng));
   }
   for (size_t k = 0; k < problem.z_labels.size(); ++k) {
-    sim.Z_true.emplace_back(RandomRotation(rng), options.z_translation * RandomUnit(rng));
+    sim.Z_true.emplace_back(CellRandomRotation(rng), options.z_translation * CellRandomUnit(rng));
   }
   // (x, z) of camera c and target t.
   const auto unknowns = [to_hand](int c, int t) { return to_hand ? std::pair{t, c} : std::pair{c, t}; };
 
   // Stations, a random subset narrow.
-  const Eigen::Matrix3d R0 = RandomRotation(rng);
+  const Eigen::Matrix3d R0 = CellRandomRotation(rng);
   std::vector<int> order(N);
   std::iota(order.begin(), order.end(), 0);
   for (int i = N - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(rng.Uniform() * (i + 1))]);
@@ -121,7 +121,7 @@ CellSimulation SimulateCell(const CellOptions& options) {
     const double spread = (narrow[i] ? options.weak_spread_deg : options.rotation_spread_deg) * kRadPerDeg;
     Eigen::Vector3d t;
     for (int k = 0; k < 3; ++k) t(k) = options.workspace * rng.Uniform(-0.5, 0.5);
-    flange[i] = Rigid3(R0 * ExpSO3(InBall(spread, rng)), options.workspace_center + t);
+    flange[i] = Rigid3(R0 * ExpSO3(CellInBall(spread, rng)), options.workspace_center + t);
   }
 
   // Links: the backbone, then the others at random.

@@ -208,7 +208,7 @@ bool InBasinOf(const Fit& fit, const Eigen::MatrixXd& information, const Problem
   return d.dot(information * d) <= 1.0;
 }
 
-Solution<MlSummary> Refine(const Problem& problem, const std::vector<Start>& starts,
+Solution<MlSummary> RefineStarts(const Problem& problem, const std::vector<Start>& starts,
                            const MlOptions& options) {
   const std::optional<NoiseModel> given = GivenNoise(problem);
   std::vector<Fit> fits;
@@ -319,7 +319,7 @@ Solution<MlSummary> internal::MlCore(const Problem& problem, const MlOptions& op
     return Failure(kronecker.ok() ? Status::kDegenerate : kronecker.status,
                    kronecker.ok() ? "ml: no closed form gave a start" : kronecker.message);
   }
-  return Refine(problem, starts, options);
+  return RefineStarts(problem, starts, options);
 }
 
 Solution<MlSummary> RefineMl(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
@@ -334,7 +334,7 @@ Solution<MlSummary> RefineMl(const Problem& problem, const Rigid3& X0, const Rig
 
 Solution<MlSummary> internal::RefineMlCore(const Problem& problem, const Rigid3& X0,
                                            const Rigid3& Z0, const MlOptions& options) {
-  return Refine(problem,
+  return RefineStarts(problem,
                 {{"given", Rigid3(ProjectToSO3(X0.rotation), X0.translation),
                   Rigid3(ProjectToSO3(Z0.rotation), Z0.translation)}},
                 options);
