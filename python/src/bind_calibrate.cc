@@ -39,6 +39,23 @@ struct PyLabelledCalibration {
 };
 
 // One label per pair from a list, a tuple or an array of strings; None: none.
+// The residual of every pair: {'rotation_deg': (n,), 'translation': (n,),
+// 'rms_rotation_deg', 'rms_translation'}.
+py::dict ResidualsDict(const std::vector<PairResidual>& res) {
+  Eigen::VectorXd rot(res.size()), trans(res.size());
+  for (size_t i = 0; i < res.size(); ++i) {
+    rot(i) = res[i].rotation_deg;
+    trans(i) = res[i].translation;
+  }
+  const PairResidual rms = RmsResidual(res);
+  py::dict d;
+  d["rotation_deg"] = rot;
+  d["translation"] = trans;
+  d["rms_rotation_deg"] = rms.rotation_deg;
+  d["rms_translation"] = rms.translation;
+  return d;
+}
+
 std::vector<std::string> ToLabels(py::handle labels, const char* name) {
   if (labels.is_none()) return {};
   if (py::isinstance<py::str>(labels) || !py::isinstance<py::iterable>(labels)) {
@@ -317,19 +334,7 @@ void BindCalibrate(py::module_& m) {
       .def_property_readonly(
           "residuals",
           [](const PyCalibration& c) {
-            const auto& res = c.report.result.residuals;
-            Eigen::VectorXd rot(res.size()), trans(res.size());
-            for (size_t i = 0; i < res.size(); ++i) {
-              rot(i) = res[i].rotation_deg;
-              trans(i) = res[i].translation;
-            }
-            const PairResidual rms = RmsResidual(res);
-            py::dict d;
-            d["rotation_deg"] = rot;
-            d["translation"] = trans;
-            d["rms_rotation_deg"] = rms.rotation_deg;
-            d["rms_translation"] = rms.translation;
-            return d;
+            return ResidualsDict(c.report.result.residuals);
           },
           "residual of every pair in A_i X = Z B_i, input order: {'rotation_deg': (n,), "
           "'translation': (n,), 'rms_rotation_deg', 'rms_translation'}")
@@ -398,19 +403,7 @@ void BindCalibrate(py::module_& m) {
       .def_property_readonly(
           "residuals",
           [](const PyLabelledCalibration& c) {
-            const auto& res = c.report.residuals;
-            Eigen::VectorXd rot(res.size()), trans(res.size());
-            for (size_t i = 0; i < res.size(); ++i) {
-              rot(i) = res[i].rotation_deg;
-              trans(i) = res[i].translation;
-            }
-            const PairResidual rms = RmsResidual(res);
-            py::dict d;
-            d["rotation_deg"] = rot;
-            d["translation"] = trans;
-            d["rms_rotation_deg"] = rms.rotation_deg;
-            d["rms_translation"] = rms.translation;
-            return d;
+            return ResidualsDict(c.report.residuals);
           },
           "residual of every measurement, input order: {'rotation_deg': (n,), 'translation': (n,), "
           "'rms_rotation_deg', 'rms_translation'}")

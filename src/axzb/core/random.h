@@ -9,6 +9,9 @@
 #include <cstdint>
 #include <random>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 namespace axzb {
 
 class Rng {
@@ -39,6 +42,30 @@ inline uint64_t DeriveSeed(uint64_t seed, uint64_t stream) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
+}
+
+// A direction uniform on the unit sphere (a normalized Gaussian vector).
+inline Eigen::Vector3d UniformUnitVector(Rng& rng) {
+  Eigen::Vector3d v;
+  do {
+    v = Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
+  } while (v.norm() < 1e-6);
+  return v.normalized();
+}
+
+// A rotation uniform on SO(3) (Haar measure: a normalized Gaussian
+// quaternion, Shoemake 1992).
+inline Eigen::Matrix3d UniformRotation(Rng& rng) {
+  Eigen::Quaterniond q;
+  do {
+    q = Eigen::Quaterniond(rng.Gaussian(), rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
+  } while (q.norm() < 1e-6);
+  return q.normalized().toRotationMatrix();
+}
+
+// A point uniform in the ball of radius r.
+inline Eigen::Vector3d UniformInBall(double r, Rng& rng) {
+  return r * std::cbrt(rng.Uniform()) * UniformUnitVector(rng);
 }
 
 }  // namespace axzb

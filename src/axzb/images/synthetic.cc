@@ -5,20 +5,10 @@
 
 #include <Eigen/Geometry>
 
+#include "axzb/core/random.h"
 #include "axzb/core/so3.h"
 
 namespace axzb {
-namespace {
-
-Eigen::Vector3d RandomUnit(Rng& rng) {
-  Eigen::Vector3d v;
-  do {
-    v = Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
-  } while (v.norm() < 1e-6);
-  return v.normalized();
-}
-
-}  // namespace
 
 Target SyntheticImagesOptions::DefaultTarget() {
   Target t;
@@ -104,8 +94,8 @@ ImageDataset SyntheticDataset(const SyntheticImages& data, bool with_camera) {
 }
 
 Rigid3 PerturbPose(const Rigid3& pose, double rotation_rad, double translation, Rng& rng) {
-  return Rigid3(pose.rotation * ExpSO3(rotation_rad * RandomUnit(rng)),
-                pose.translation + translation * RandomUnit(rng));
+  return Rigid3(pose.rotation * ExpSO3(rotation_rad * UniformUnitVector(rng)),
+                pose.translation + translation * UniformUnitVector(rng));
 }
 
 }  // namespace axzb

@@ -62,4 +62,10 @@ StatusOr<Translations> SolveTranslations(const std::vector<PosePair>& pairs,
   return normal.Solve(R_Z);
 }
 
+Check SolveTranslationsInto(const std::vector<PosePair>& pairs, Rigid3* X, Rigid3* Z) {
+  TranslationNormalEquations translations;
+  for (const PosePair& pair : pairs) translations.Add(pair);
+  return translations.SolveInto(X, Z);
+}
+
 }  // namespace axzb

@@ -65,6 +65,9 @@ class TranslationNormalEquations {
 // One pass over `pairs`, then Solve(R_Z).
 StatusOr<Translations> SolveTranslations(const std::vector<PosePair>& pairs,
                                          const Eigen::Matrix3d& R_Z);
+// The same written into X->translation and Z->translation (Z->rotation
+// given): the last step of the closed forms that solve rotations first.
+Check SolveTranslationsInto(const std::vector<PosePair>& pairs, Rigid3* X, Rigid3* Z);
 
 }  // namespace axzb
 

@@ -15,33 +15,6 @@ namespace axzb {
 
 namespace {
 
-Eigen::Vector3d CellRandomUnit(Rng& rng) {
-  Eigen::Vector3d v;
-  do {
-    v = Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
-  } while (v.norm() < 1e-6);
-  return v.normalized();
-}
-
-Eigen::Matrix3d CellRandomRotation(Rng& rng) {
-  Eigen::Quaterniond q;
-  do {
-    q = Eigen::Quaterniond(rng.Gaussian(), rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
-  } while (q.norm() < 1e-6);
-  return q.normalized().toRotationMatrix();
-}
-
-Eigen::Vector3d CellInBall(double r, Rng& rng) { return r * std::cbrt(rng.Uniform()) * CellRandomUnit(rng); }
-
-bool CellNonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
-bool Fraction(double v) { return v >= 0.0 && v <= 1.0; }
-
-}  // namespace
-
-const char* CellSetupToString(CellSetup setup) {
-  return setup == CellSetup::kEyeToHand ? "eye-to-hand" : "eye-in-hand";
-}
-
 std::optional<CellSetup> StringToCellSetup(const std::string& s) {
   if (s == "eye-to-hand") return CellSetup::kEyeToHand;
   if (s == "eye-in-hand") return CellSetup::kEyeInHand;
@@ -99,16 +72,16 @@ CellSimulation SimulateCell(const CellOptions& options) {
   problem.x_labels = to_hand ? targets : cameras;
   problem.z_labels = to_hand ? cameras : targets;
   for (size_t k = 0; k < problem.x_labels.size(); ++k) {
-    sim.X_true.emplace_back(CellRandomRotation(rng), options.x_translation * CellRandomUnit(rng));
+    sim.X_true.emplace_back(UniformRotation(rng), options.x_translation * UniformUnitVector(rng));
   }
   for (size_t k = 0; k < problem.z_labels.size(); ++k) {
-    sim.Z_true.emplace_back(CellRandomRotation(rng), options.z_translation * CellRandomUnit(rng));
+    sim.Z_true.emplace_back(UniformRotation(rng), options.z_translation * UniformUnitVector(rng));
   }
   // (x, z) of camera c and target t.
   const auto unknowns = [to_hand](int c, int t) { return to_hand ? std::pair{t, c} : std::pair{c, t}; };
 
   // Stations, a random subset narrow.
-  const Eigen::Matrix3d R0 = CellRandomRotation(rng);
+  const Eigen::Matrix3d R0 = UniformRotation(rng);
   std::vector<int> order(N);
   std::iota(order.begin(), order.end(), 0);
   for (int i = N - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(rng.Uniform() * (i + 1))]);
@@ -121,7 +94,7 @@ CellSimulation SimulateCell(const CellOptions& options) {
     const double spread = (narrow[i] ? options.weak_spread_deg : options.rotation_spread_deg) * kRadPerDeg;
     Eigen::Vector3d t;
     for (int k = 0; k < 3; ++k) t(k) = options.workspace * rng.Uniform(-0.5, 0.5);
-    flange[i] = Rigid3(R0 * ExpSO3(CellInBall(spread, rng)), options.workspace_center + t);
+    flange[i] = Rigid3(R0 * ExpSO3(UniformInBall(spread, rng)), options.workspace_center + t);
   }
 
   // Links: the backbone, then the others at random.

@@ -13,27 +13,6 @@ namespace axzb {
 
 namespace {
 
-Eigen::Vector3d RandomUnit(Rng& rng) {
-  Eigen::Vector3d v;
-  do {
-    v = Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
-  } while (v.norm() < 1e-6);
-  return v.normalized();
-}
-
-Eigen::Matrix3d RandomRotation(Rng& rng) {
-  Eigen::Quaterniond q;
-  do {
-    q = Eigen::Quaterniond(rng.Gaussian(), rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
-  } while (q.norm() < 1e-6);
-  return q.normalized().toRotationMatrix();
-}
-
-// Uniform in the ball of radius r.
-Eigen::Vector3d InBall(double r, Rng& rng) {
-  return r * std::cbrt(rng.Uniform()) * RandomUnit(rng);
-}
-
 bool NonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
 
 }  // namespace
@@ -73,15 +52,15 @@ Simulation SimulateField(const FieldOptions& options) {
 
   Simulation sim;
   sim.X_true = options.X ? *options.X
-                         : Rigid3(RandomRotation(rng), options.x_translation * RandomUnit(rng));
+                         : Rigid3(UniformRotation(rng), options.x_translation * UniformUnitVector(rng));
   sim.Z_true = options.Z ? *options.Z
-                         : Rigid3(RandomRotation(rng), options.z_translation * RandomUnit(rng));
+                         : Rigid3(UniformRotation(rng), options.z_translation * UniformUnitVector(rng));
 
-  const Eigen::Matrix3d R0 = RandomRotation(rng);
-  const Eigen::Vector3d single_axis = RandomUnit(rng);
+  const Eigen::Matrix3d R0 = UniformRotation(rng);
+  const Eigen::Vector3d single_axis = UniformUnitVector(rng);
   std::vector<Rigid3> flange(n);
   for (int i = 0; i < n; ++i) {
-    Eigen::Vector3d w = InBall(spread, rng);
+    Eigen::Vector3d w = UniformInBall(spread, rng);
     if (options.motion == FieldMotion::kParallelAxes) w = rng.Uniform(-spread, spread) * single_axis;
     if (options.motion == FieldMotion::kPureTranslation) w.setZero();
     Eigen::Vector3d t;

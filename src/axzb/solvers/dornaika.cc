@@ -90,9 +90,7 @@ Solution<DornaikaSummary> internal::DornaikaCore(const Problem& problem,
   result.Z.rotation = RotationOf(svd.matrixV().col(0));
 
   // Step 2: translations.
-  TranslationNormalEquations translations;
-  for (const PosePair& pair : pairs) translations.Add(pair);
-  const Check t = translations.SolveInto(&result.X, &result.Z);
+  const Check t = SolveTranslationsInto(pairs, &result.X, &result.Z);
   if (!t.ok()) return t;
   result.status = Status::kOk;
   return result;

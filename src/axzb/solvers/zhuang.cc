@@ -98,9 +98,7 @@ Solution<ZhuangSummary> internal::ZhuangCore(const Problem& problem, const Zhuan
   result.Z.rotation = y.normalized().toRotationMatrix();
 
   // Step 3: translations.
-  TranslationNormalEquations translations;
-  for (const PosePair& pair : pairs) translations.Add(pair);
-  const Check t = translations.SolveInto(&result.X, &result.Z);
+  const Check t = SolveTranslationsInto(pairs, &result.X, &result.Z);
   if (!t.ok()) return t;
   result.status = Status::kOk;
   return result;
