@@ -5,15 +5,19 @@
 // deviations (its own uncertainty) of the truth; plain and robust alike.
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
 #include "axzb/calibration/calibrate.h"
 #include "axzb/core/random.h"
+#include "axzb/core/so3.h"
 #include "axzb/model/metrics.h"
 #include "axzb/simulation/field.h"
 #include "axzb/simulation/outliers.h"
+#include "axzb/solvers/ml.h"
 
 namespace axzb {
 namespace {
@@ -159,6 +163,80 @@ TEST(Trust, RobustKeepsWhatThePlainFitExplains) {
     if (c.is_outlier[i]) EXPECT_FALSE((*dirty.result.inliers)[i]) << "pairs[" << i << "]";
   }
   EXPECT_GE(dirty.result.robust->inliers, 17);
+}
+
+// Families like a real pose set (metres, noise on B, 2-10 deg of rotation
+// spread, 8-250 stations): ml ends at the lowest cost a dense multi-start
+// local search finds (to 1e-6 relative), its uncertainty is consistent
+// (NEES per parameter in 0.8-1.25 over the trials), and no method returns
+// an ok result 10x beyond the best method's error without a warning.
+TEST(Trust, MlOnFieldFamiliesIsAtItsMinimumAndConsistent) {
+  double nees = 0.0;
+  int trials = 0, undetermined = 0;
+  for (int n : {8, 30, 250}) {
+    for (double spread : {2.0, 5.0, 10.0}) {
+      for (uint64_t seed = 1; seed <= (n == 250 ? 2u : 6u); ++seed) {
+        FieldOptions f;
+        f.num_stations = n;
+        f.rotation_spread_deg = spread;
+        f.workspace = 1.0;
+        f.noise = NoiseModel{{0.0, 0.0}, {0.05 * kRadPerDeg, 0.0005}};
+        f.seed = 1000 * static_cast<uint64_t>(n) + 10 * static_cast<uint64_t>(spread) + seed;
+        const Simulation sim = SimulateField(f);
+        const std::string what = "n " + std::to_string(n) + " spread " + std::to_string(spread) +
+                                 " seed " + std::to_string(seed);
+        const CalibrationReport ml = Calibrate(sim.problem);
+        if (!ml.result.ok()) {
+          ++undetermined;
+          EXPECT_EQ(ml.result.status, Status::kDegenerate) << what << ": " << ml.result.message;
+          continue;
+        }
+        // Dense multi-start: the local refinement from rotations spread over
+        // SO(3) (and the truth), translations at the origin.
+        const Solution<MlSummary> at = SolveMl(sim.problem);
+        ASSERT_TRUE(at.ok()) << what << ": " << at.message;
+        Rng rng(seed);
+        double lowest = at.summary.final_cost;
+        std::vector<Rigid3> starts_X = {sim.X_true}, starts_Z = {sim.Z_true};
+        for (int k = 0; k < 24; ++k) {
+          starts_X.emplace_back(ExpSO3(Eigen::Vector3d(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-3, 3))),
+                                Eigen::Vector3d::Zero());
+          starts_Z.emplace_back(ExpSO3(Eigen::Vector3d(rng.Uniform(-3, 3), rng.Uniform(-3, 3), rng.Uniform(-3, 3))),
+                                Eigen::Vector3d::Zero());
+        }
+        for (size_t k = 0; k < starts_X.size(); ++k) {
+          const Solution<MlSummary> local = RefineMl(sim.problem, starts_X[k], starts_Z[k]);
+          if (local.ok()) lowest = std::min(lowest, local.summary.final_cost);
+        }
+        EXPECT_LE(at.summary.final_cost, lowest + 1e-6 * std::max(1.0, std::abs(lowest))) << what;
+        const Eigen::Matrix<double, 12, 1> e = ErrorVector(ml.result.X, ml.result.Z, sim.X_true, sim.Z_true);
+        ASSERT_TRUE(ml.result.uncertainty.has_value()) << what;
+        nees += e.dot(ml.result.uncertainty->covariance.ldlt().solve(e)) / 12.0;
+        ++trials;
+        // No silent 10x: every method's ok result within 10x of the best
+        // error, or warned.
+        double best = TranslationError(ml.result.X, sim.X_true) + 1e-12;
+        std::vector<std::pair<Method, CalibrationReport>> others;
+        for (Method m : {Method::kKronecker, Method::kShah, Method::kDornaikaLm, Method::kLi}) {
+          CalibrateOptions o;
+          o.method = m;
+          others.emplace_back(m, Calibrate(sim.problem, o));
+          if (others.back().second.result.ok()) {
+            best = std::min(best, TranslationError(others.back().second.result.X, sim.X_true) + 1e-12);
+          }
+        }
+        for (const auto& [m, r] : others) {
+          if (!r.result.ok()) continue;
+          if (TranslationError(r.result.X, sim.X_true) > 10.0 * best + 1e-9) {
+            EXPECT_FALSE(r.result.warnings.empty()) << what << " " << MethodToString(m) << " silent";
+          }
+        }
+      }
+    }
+  }
+  ASSERT_GT(trials, 20);
+  EXPECT_GT(nees / trials, 0.8) << trials << " trials, " << undetermined << " undetermined";
+  EXPECT_LT(nees / trials, 1.25) << trials << " trials, " << undetermined << " undetermined";
 }
 
 }  // namespace
