@@ -1,4 +1,4 @@
-// mpso on the paper's experiment (SPEC.md section 5): PUMA 560, uniform
+// mpso on the paper's experiment (docs/paper.md section 5): PUMA 560, uniform
 // noise, cases 2-4, n = 10, 20, 40 stations, T seeded trials each (data seed
 // = solver seed = trial + 1). Measures, asserts nothing. Per (case, n):
 //  - the median of the paper's error ||X^ - X||_F^2 + ||Z^ - Z||_F^2 and of

@@ -2,10 +2,10 @@
 //
 // Input: byte 0 picks the method (byte % AllMethods().size()), byte 1 the
 // options (bit 0 invert_A, bit 1 invert_B, bit 2 robust), the rest is the
-// JSON input of CONTRACT.md. Sizes are bounded so that no input may
+// JSON input of docs/formats.md. Sizes are bounded so that no input may
 // legitimately take long: at most kMaxPairs pairs, mpso with a small swarm
 // on one thread, the robust path with at most 100 samples.
-// A result that claims ok must be a proper solution (CONTRACT.md); an error
+// A result that claims ok must be a proper solution (docs/formats.md); an error
 // must be a one-line message.
 #include <cstddef>
 #include <cstdint>

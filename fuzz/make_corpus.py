@@ -4,7 +4,7 @@
 Usage: fuzz/make_corpus.py AXZB_BINARY
 
 Valid inputs come from `axzb simulate` (compacted, joint angles dropped);
-malformed variants break one rule of CONTRACT.md each. calibrate_fuzzer
+malformed variants break one rule of docs/formats.md each. calibrate_fuzzer
 inputs are two header bytes (method index, option flags; see
 calibrate_fuzzer.cc) followed by the JSON. Files that the fuzzers add later
 are named by their hash and can sit beside these.

@@ -1,4 +1,4 @@
-// The command line end to end, through the built binary: what CONTRACT.md
+// The command line end to end, through the built binary: what docs/formats.md
 // promises outside tools.
 #include <sys/wait.h>
 
@@ -225,7 +225,7 @@ TEST(Cli, DemoPrintsErrorsAgainstTheTruth) {
 
 }  // namespace
 
-// axzb study (CONTRACT.md): the four files, the CONTRACT columns, one row per
+// axzb study (docs/formats.md): the four files, their columns, one row per
 // (case, stations, method, trial).
 TEST(Cli, StudyWritesResultsSummaryAndPlots) {
   const std::string dir = TmpDir() + "/study";
@@ -388,7 +388,7 @@ TEST(Cli, SimulateRejectsABadOutlierFraction) {
 }  // namespace
 
 // calibrate-images on a rendered data set (simulate-images): the JSON of
-// CONTRACT.md, X and Z near the truth, the report's pictures.
+// docs/formats.md, X and Z near the truth, the report's pictures.
 TEST(Cli, CalibrateImagesEndToEnd) {
   const std::string dir = TmpDir() + "/images_eih";
   std::filesystem::remove_all(dir);
@@ -419,7 +419,7 @@ TEST(Cli, CalibrateImagesEndToEnd) {
   }
 }
 
-// Bad input per CONTRACT.md: a one-line error naming the file or station
+// Bad input per docs/formats.md: a one-line error naming the file or station
 // and a non-zero exit; a target not found in one image is no error.
 TEST(Cli, CalibrateImagesBadInputNamesTheFileOrStation) {
   const std::string dir = TmpDir() + "/images_bad";
@@ -728,7 +728,7 @@ TEST(Cli, UpdateAddsStationsLikeABatchCalibration) {
 
 }  // namespace
 
-// --certify adds CONTRACT.md's "certificate": the shape, a bound below the
+// --certify adds docs/formats.md's "certificate": the shape, a bound below the
 // objective, a proper X and Z, certified only within the relative gap.
 TEST(Cli, CertifyAddsTheCertificate) {
   const CliRun sim = Axzb("simulate --case 4 --stations 5 --seed 3 --noise gaussian --rotation-sigma-deg 10",

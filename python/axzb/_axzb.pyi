@@ -24,7 +24,7 @@ class Uncertainty:
     def expected_paper_error(self) -> float: """Expected ||X^-X||_F^2 + ||Z^-Z||_F^2, first order."""
 
 class Certificate:
-    """Certificate of global optimality of the chordal cost C(X, Z) (CONTRACT.md)."""
+    """Certificate of global optimality of the chordal cost C(X, Z) (docs/formats.md)."""
     @property
     def certified(self) -> bool: """True only when objective - lower_bound <= 1e-6 max(1, |objective|)."""
     @property

@@ -219,7 +219,7 @@ std::string CertificateRepr(const Certificate& c) {
 void BindCertificate(py::module_& m) {
   py::class_<Certificate>(m, "Certificate",
                           "A certificate of global optimality of the chordal cost C(X, Z) of "
-                          "CONTRACT.md (the JSON key 'certificate').")
+                          "docs/formats.md (the JSON key 'certificate').")
       .def_property_readonly("certified", [](const Certificate& c) { return c.certified; },
                              "True only when objective - lower_bound <= 1e-6 max(1, |objective|): "
                              "X, Z are the global minimum of C")
@@ -482,7 +482,7 @@ deviation per axis of the measurement noise (a side left out is exact).
 robust: tolerate outlier pairs (RANSAC, then the method on the inliers).
 invert_A: the A_i are camera_from_world (OpenCV, PnP); invert_B: the B_i are
 flange_from_base. repeat: solve this many times, solve_seconds is the median.
-certify: also certify the global optimality of the chordal cost of CONTRACT.md
+certify: also certify the global optimality of the chordal cost of docs/formats.md
 from the method's answer (result.certificate, an axzb.Certificate).
 mpso_*: the options of `--method mpso` (seed, particles per swarm, swarms,
 iterations, threads (0: all cores), the final polish, search ranges (lo, hi)

@@ -1,5 +1,5 @@
 """Bad input raises ValueError with the library's one-line message: every
-reject of the CLI (CONTRACT.md, "Errors") through Python, never a crash."""
+reject of the CLI (docs/formats.md, "Errors") through Python, never a crash."""
 import copy
 import json
 import math

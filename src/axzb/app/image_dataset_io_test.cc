@@ -426,7 +426,7 @@ TEST(RwhecText, CalibrationObjectAndRobotFileErrors) {
                         {"matrix[0][2][3]: 'zz' is not a number"}));
 }
 
-// --------------------------------------------- CONTRACT.md's errors ---
+// ----------------------------------------- docs/formats.md's errors ---
 
 TEST_F(DatasetIo, UnreadableOrMalformedManifest) {
   EXPECT_TRUE(FailsWith(ReadImageDataset(Path("missing.json")), {"missing.json"}));

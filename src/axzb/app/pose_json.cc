@@ -21,7 +21,8 @@ using internal::Vector3ToJson;
 
 namespace {
 
-// CONTRACT.md's keys, then what the certificate did.
+// The keys of docs/formats.md ("The certificate"): the verdict, then what
+// the certificate did.
 json CertificateToJson(const Certificate& c) {
   const CertificateDetails& d = c.details;
   return {{"certified", c.certified},

@@ -178,7 +178,7 @@ TEST(Study, BoundOnlyWithGaussianNoiseAndNotForTheNoiseFreeCase) {
   EXPECT_NE(StudySummaryMarkdown(g, Summarize(g)).find("cramer-rao"), std::string::npos);
 }
 
-// SPEC.md section 6: case 2, Gaussian noise of the paper's variance, the
+// docs/paper.md section 6: case 2, Gaussian noise of the paper's variance, the
 // mean bound on the paper's metric is ~0.29, 0.13, 0.06 at n = 10, 20, 40.
 // (Its ~1.33 at n = 5 is not reproduced: 4000 trials give 0.96 here; the
 // mean at n = 5 is the one most sensitive to how stations are sampled.)

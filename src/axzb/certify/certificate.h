@@ -1,5 +1,5 @@
 // Certificate of global optimality for the chordal cost of A_i X = Z B_i
-// (CONTRACT.md, "Certificate of global optimality"):
+// (docs/formats.md, "The certificate"):
 //
 //   C(X, Z) = sum_i w_R ||R_Ai R_X - R_Z R_Bi||_F^2
 //                 + w_t ||R_Ai t_X + t_Ai - R_Z t_Bi - t_Z||^2,            (C)
@@ -59,7 +59,7 @@
 //     tight leaves a gap: certified is false and the gap says how far.
 //     C is a sum of squares, so the bound is at least 0.
 //  6. certified = objective - lower_bound <= relative_gap max(1, |objective|)
-//     (CONTRACT.md: relative_gap = 1e-6).
+//     (docs/formats.md: relative_gap = 1e-6).
 // The SDP solver is the library's own (numerics/sdp.h: HKM primal-dual
 // interior point with Mehrotra's corrector, as CSDP): the problems are small
 // (9K + 1 rows, 20K + 1 sparse constraints), it needs no library beyond

@@ -63,7 +63,7 @@ Eigen::Matrix3d RandomRotation(std::mt19937* rng) {
 
 // ------------------------------------------- an independent minimization of C
 
-// C of CONTRACT.md at rotations (R_X, R_Z), minimized over the translations
+// C of docs/formats.md at rotations (R_X, R_Z), minimized over the translations
 // by numerics/translations.h (the weights are the same for every pair, so
 // the unweighted least squares is the weighted one).
 double ContractCost(const Problem& problem, const ChordalWeights& w, const Eigen::Matrix3d& R_X,

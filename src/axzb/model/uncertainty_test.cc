@@ -64,7 +64,7 @@ TEST(Uncertainty, NoiseJacobianOfB) {
   }
 }
 
-// SPEC.md section 6: on the paper's simulation, noise on A (Gaussian of the
+// docs/paper.md section 6: on the paper's simulation, noise on A (Gaussian of the
 // uniform noise's variance), the bound on the mean of the paper's metric is
 // about 0.29 at n = 10, 0.13 at n = 20 and 0.06 at n = 40.
 TEST(Uncertainty, CramerRaoBoundMatchesTheReferencePoints) {

@@ -15,7 +15,7 @@ namespace axzb {
 namespace {
 
 // A calibration from 20 PUMA 560 stations with the paper's noise, then 10
-// new stations after X and Z changed by (dX, dZ) (CONTRACT.md perturbation).
+// new stations after X and Z changed by (dX, dZ) (the perturbation of docs/formats.md).
 DriftReport Trial(uint64_t seed, const Eigen::Matrix<double, 12, 1>& change) {
   SimulationOptions o;
   o.seed = DeriveSeed(seed, 1);

@@ -16,7 +16,7 @@ namespace {
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 
-// X (+) delta, Z (+) delta (the CONTRACT.md perturbation).
+// X (+) delta, Z (+) delta (the perturbation of docs/formats.md).
 void PerturbXZ(const Rigid3& X0, const Rigid3& Z0, const Vector12d& delta, Rigid3* X, Rigid3* Z) {
   *X = Rigid3(X0.rotation * ExpSO3(delta.segment<3>(0)), X0.translation + delta.segment<3>(3));
   *Z = Rigid3(Z0.rotation * ExpSO3(delta.segment<3>(6)), Z0.translation + delta.segment<3>(9));

@@ -73,7 +73,7 @@ TEST(Zhuang, RejectsAHalfTurnZWhereDornaikaIsExact) {
 
 // The quaternion method is a sound estimator, but on the paper's simulation
 // it is less accurate than the unit-balanced Kronecker method (the paper's
-// finding 2, SPEC.md section 5).
+// finding 2, docs/paper.md section 5).
 TEST(Zhuang, NoisyAccuracyIsSaneAndBelowKronecker) {
   double zhuang = 0.0, kronecker = 0.0;
   const int trials = 30;

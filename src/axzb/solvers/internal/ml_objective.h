@@ -20,7 +20,7 @@
 // applies to each s_m; the objective is 1/2 sum_m rho(s_m).
 //
 // Minimization: Levenberg-Marquardt on the unknowns (right perturbations
-// (w, v) of each X and Z, CONTRACT.md) over that profile, the normal
+// (w, v) of each X and Z, docs/formats.md) over that profile, the normal
 // equations sum_m rho'(s_m) J^T S^-1 J (iteratively reweighted with a
 // loss), a step accepted only when it lowers the objective. Convergence is
 // verified, not assumed: at the end, the Newton decrement g^T H^-1 g / 2 (the
