@@ -19,7 +19,7 @@
 // gripper2cam are then our X, Z). Not on the inverted poses A_i^-1, B_i^-1,
 // where OpenCV's frame names would put them: their translations -R_A^T t_A
 // carry the rotation noise times |t_A|, many times worse (li_test.cc,
-// README).
+// docs/results.md).
 //
 //  1. Ordinary linear least squares over all 12n rows (Li's method; not the
 //     total least squares of `kronecker-paper`). OpenCV forms the 12n x 24

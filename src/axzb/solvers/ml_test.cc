@@ -58,7 +58,7 @@ TEST(Ml, ReachesTheBoundWithConsistentUncertainty) {
 // bound: 1200 trials per cell put the sampling error of each ratio near 1%,
 // so [0.96, 1.04] is about 3.5 of it wide on each side. The same yardstick
 // rejects dornaika-lm, which is 5-11% above the bound on the rotation of Z
-// (README, "Accuracy"): the test has the power it claims.
+// (docs/results.md, "Accuracy"): the test has the power it claims.
 TEST(Ml, IsEfficientToWithinFourPercent) {
   constexpr int kTrials = 1200;
   const auto ml = [](const Problem& p) { return SolveMl(p); };

@@ -63,7 +63,8 @@
 // from each swarm's G over R_X Exp(w_X), t_X + v_X (likewise Z),
 // translations kept in their boxes. The swarm finds the basin, the polish
 // the minimum: this is the paper's comparison partner (LM) used as a final
-// step; say so when comparing "MPSO" with LM (README, bench/mpso_benchmark.cc).
+// step; say so when comparing "MPSO" with LM (docs/results.md,
+// bench/mpso_benchmark.cc).
 //
 // Determinism: particle j of swarm s draws from its own stream
 // Rng(DeriveSeed(seed, s * swarm_size + j)) (random.h); whole swarms run in
@@ -111,7 +112,7 @@ enum class MpsoMutationScale {
 
 struct MpsoOptions {
   // n_p, the number of particles of one swarm, and the number of
-  // independent swarms (header; README for how often the defaults end far
+  // independent swarms (header; docs/results.md for how often the defaults end far
   // from the optimum).
   int swarm_size = 20;
   int num_swarms = 8;

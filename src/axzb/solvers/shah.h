@@ -13,7 +13,7 @@
 // for the poses it is given, and its base2world, gripper2cam are then our
 // X, Z). Not on the inverted poses A_i^-1, B_i^-1, where OpenCV's frame names
 // would put them: their translations -R_A^T t_A carry the rotation noise
-// times |t_A|, several times worse (shah_test.cc, README).
+// times |t_A|, several times worse (shah_test.cc, docs/results.md).
 //  1. Rotations. R_Z = R_A,i R_X R_B,i^T for every pair, so with row-major
 //     vec (kronecker_system.h), vec(R_Z) = (R_A,i (x) R_B,i) vec(R_X), and
 //         K = sum_i R_A,i (x) R_B,i    maps vec(R_X) to n vec(R_Z)

@@ -42,8 +42,8 @@
 // On noisy data the division is the method's weakness: the least squares
 // weighs pair i by 1 / a0_i^2 and the pairs nearest a half-turn, whose a0_i
 // is itself noisy, dominate; the smallest a0_i shrinks as pairs are added,
-// so the error does not fall with n (README, "Results"). Kept as published,
-// for the paper's comparison.
+// so the error does not fall with n (docs/results.md, "The paper's
+// experiment"). Kept as published, for the paper's comparison.
 //
 // Signs: a_i x = y b_i holds only for one sign of each b_i relative to a_i,
 // which the paper does not discuss; they are chosen from the data
