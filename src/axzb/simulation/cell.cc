@@ -15,6 +15,15 @@ namespace axzb {
 
 namespace {
 
+bool CellNonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
+bool Fraction(double v) { return v >= 0.0 && v <= 1.0; }
+
+}  // namespace
+
+const char* CellSetupToString(CellSetup setup) {
+  return setup == CellSetup::kEyeToHand ? "eye-to-hand" : "eye-in-hand";
+}
+
 std::optional<CellSetup> StringToCellSetup(const std::string& s) {
   if (s == "eye-to-hand") return CellSetup::kEyeToHand;
   if (s == "eye-in-hand") return CellSetup::kEyeInHand;
