@@ -31,3 +31,7 @@ target_link_libraries(axzb_check_benchmark PRIVATE axzb axzb_simulation axzb_pla
 # fraction of hard instances each certifies, ml from the certified start.
 add_executable(axzb_certify_benchmark certify_benchmark.cc)
 target_link_libraries(axzb_certify_benchmark PRIVATE axzb axzb_simulation)
+# Several cameras and targets: the joint ml against each pair alone, its
+# consistency, and the time of a large cell.
+add_executable(axzb_labelled_benchmark labelled_benchmark.cc)
+target_link_libraries(axzb_labelled_benchmark PRIVATE axzb axzb_simulation)
