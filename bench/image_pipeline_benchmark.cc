@@ -236,7 +236,7 @@ void Shared(const std::string& path) {
     o.holdout_folds = 2;
     o.holdout_seed = seed;
     const ImageCalibrationResult fixed = CalibrateImages(dataset.value, images.value, o);
-    o.refine_given_camera = true;
+    o.given_camera = CameraRefinement::kRefine;
     const ImageCalibrationResult refined = CalibrateImages(dataset.value, images.value, o);
     if (!fixed.ok() || !refined.ok()) {
       std::printf("   failed: %s%s\n", fixed.message.c_str(), refined.message.c_str());

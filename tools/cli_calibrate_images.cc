@@ -23,6 +23,7 @@ struct CalibrateImagesArgs {
 
 int RunCalibrateImages(CalibrateImagesArgs args) {
   if (args.homography_threshold >= 0.0) args.named.homography_threshold_px = args.homography_threshold;
+  args.named.caller = Caller::kCli;
   const StatusOr<ImagePipelineOptions> options = ToImagePipelineOptions(args.named);
   if (!options.ok()) return Fail(options.check.message);
 
@@ -72,10 +73,17 @@ Command AddCalibrateImagesCommand(CLI::App* parent) {
   app->add_option("--homography-threshold", args->homography_threshold,
                   "reject a detection whose points stray from the target's plane by more than this, "
                   "px (0: no check; default: the data set's, else 3)");
+  app->add_option("--intrinsics", args->named.intrinsics,
+                  "what to refine of the camera with X and Z: auto (chosen by cross-validation on the "
+                  "stations; the default for a camera calibrated from the images), refine (intrinsics and "
+                  "distortion), refine-intrinsics (fx, fy, cx, cy only) or hold (the default for a given "
+                  "camera)");
   app->add_flag("--refine-camera", args->named.refine_camera,
-                "refine a given camera's intrinsics and distortion with X and Z (default: held)");
+                "refine a given camera's intrinsics and distortion with X and Z (default: held); "
+                "= --intrinsics refine for a given camera");
   app->add_flag("--fix-camera", args->named.fix_camera,
-                "hold a camera calibrated from the images when refining X and Z (default: refined)");
+                "hold a camera calibrated from the images when refining X and Z (default: auto); "
+                "= --intrinsics hold for a calibrated camera");
   app->add_option("--distortion", args->named.base.intrinsics.num_distortion,
                   "distortion coefficients when calibrating the camera: 0, 4, 5, 8, 12 or 14")
       ->capture_default_str();

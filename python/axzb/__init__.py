@@ -133,14 +133,22 @@ def calibrate_images(manifest=None, *, images=None, robot=None, target=None, set
 
     options (as the CLI's): holdout=K (K-fold cross-validation), holdout_seed,
     detector="classic"|"sb", homography_threshold (px; None: the data set's or
-    the default), refine_camera, fix_camera, distortion (0, 4, 5, 8, 12, 14),
+    the default), intrinsics="auto"|"refine"|"refine-intrinsics"|"hold" (what
+    to refine of the camera with X and Z; None: "auto" for a camera calibrated
+    from the images, chosen by cross-validation, "hold" for a given one),
+    refine_camera (a given camera: intrinsics="refine"), fix_camera (a
+    calibrated camera: intrinsics="hold"), distortion (0, 4, 5, 8, 12, 14),
     fix_k3, zero_tangent, loss="huber"|"none", threads (0: all cores).
 
     Returns an axzb.ImageCalibrationResult: X, Z (their meaning per setup:
     eye-in-hand X = camera_from_flange, Z = target_from_base; eye-to-hand
     X = target_from_flange, Z = camera_from_base), camera (K, dist,
-    image_size), stations (per-image errors), to_dict() equal to the CLI's
-    JSON. Raises ValueError with the library's one-line message.
+    image_size), stations (per-image errors), camera_refinement and intrinsics
+    (what was refined of the camera and, with "auto", why), to_dict() equal
+    to the CLI's JSON. Raises ValueError with the library's one-line message,
+    also when the stations do not determine X and Z ("the translation of X
+    along the optical axis is not determined (...): the stations have only 2
+    distinct flange orientations ...") or the refinement did not converge.
     """
     if images is None:
         if manifest is None:

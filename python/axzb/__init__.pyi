@@ -42,7 +42,8 @@ def calibrate_images(manifest: Union[str, PathLike, dict, None] = None, *,
                      setup: Optional[str] = None, camera: Optional[dict] = None,
                      base_dir: Optional[str] = None, holdout: int = 0, holdout_seed: int = 1,
                      detector: str = "classic", homography_threshold: Optional[float] = None,
-                     refine_camera: bool = False, fix_camera: bool = False, distortion: int = 5,
+                     refine_camera: bool = False, fix_camera: bool = False,
+                     intrinsics: Optional[str] = None, distortion: int = 5,
                      fix_k3: bool = False, zero_tangent: bool = False, loss: str = "huber",
                      threads: int = 0) -> ImageCalibrationResult:
     """Images in, calibration out (axzb calibrate-images); see the docstring."""

@@ -93,6 +93,10 @@ class ImageCalibrationResult:
     @property
     def stations(self) -> list[dict[str, Any]]: """Per station: image, detected, used, reason, reprojection_rms_px, ..."""
     @property
+    def camera_refinement(self) -> str: """'refine', 'refine-intrinsics' or 'hold'."""
+    @property
+    def intrinsics(self) -> dict[str, Any]: """The choice of what to refine (JSON key 'intrinsics')."""
+    @property
     def warnings(self) -> list[str]: ...
     @property
     def uncertainty(self) -> Optional[Uncertainty]: ...

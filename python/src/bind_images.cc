@@ -23,9 +23,11 @@ struct PyImageCalibration {
 
 ImagePipelineOptions ToOptions(int holdout, uint64_t holdout_seed, const std::string& detector,
                                std::optional<double> homography_threshold, bool refine_camera,
-                               bool fix_camera, int distortion, bool fix_k3, bool zero_tangent,
-                               const std::string& loss, int threads) {
+                               bool fix_camera, const std::optional<std::string>& intrinsics, int distortion,
+                               bool fix_k3, bool zero_tangent, const std::string& loss, int threads) {
   NamedImagePipelineOptions named;
+  named.caller = Caller::kPython;
+  named.intrinsics = intrinsics.value_or("");
   named.base.holdout_folds = holdout;
   named.base.holdout_seed = holdout_seed;
   named.base.intrinsics.num_distortion = distortion;
@@ -104,6 +106,15 @@ void BindImages(py::module_& m) {
         return py::object(JsonLoads(ImageCalibrationToJson(r.result))["stations"]);
       }, "one dict per station, in order (image, detected, used, reason, num_points, "
          "reprojection_rms_px, ...), as the JSON key 'stations'")
+      .def_property_readonly("camera_refinement", [](const PyImageCalibration& r) {
+        return CameraRefinementToString(r.result.camera_refinement);
+      }, "what the refinement did with the camera: 'refine' (intrinsics and distortion), "
+         "'refine-intrinsics' or 'hold'")
+      .def_property_readonly("intrinsics", [](const PyImageCalibration& r) {
+        return py::object(JsonLoads(ImageCalibrationToJson(r.result))["intrinsics"]);
+      }, "the choice of what to refine, as the JSON key 'intrinsics': 'refinement', 'chosen_by' "
+         "('cross-validation', 'fallback' or 'option'), with intrinsics='auto' the 'reason' and each "
+         "candidate's cross-validated 'holdout_rms_px'")
       .def_property_readonly("warnings", [](const PyImageCalibration& r) { return r.result.warnings; })
       .def_property_readonly("uncertainty", [](const PyImageCalibration& r) { return r.result.uncertainty; },
                              "axzb.Uncertainty of (X, Z) from the refinement on the images")
@@ -125,11 +136,11 @@ void BindImages(py::module_& m) {
       "_calibrate_images",
       [](py::object manifest, std::optional<std::string> base_dir, py::object images, int holdout,
          uint64_t holdout_seed, const std::string& detector, std::optional<double> homography_threshold,
-         bool refine_camera, bool fix_camera, int distortion, bool fix_k3, bool zero_tangent,
-         const std::string& loss, int threads) {
+         bool refine_camera, bool fix_camera, const std::optional<std::string>& intrinsics, int distortion, bool fix_k3,
+         bool zero_tangent, const std::string& loss, int threads) {
         const ImagePipelineOptions options =
             ToOptions(holdout, holdout_seed, detector, homography_threshold, refine_camera, fix_camera,
-                      distortion, fix_k3, zero_tangent, loss, threads);
+                      intrinsics, distortion, fix_k3, zero_tangent, loss, threads);
         std::string name = "manifest";
         const bool is_path = py::isinstance<py::str>(manifest) || py::hasattr(manifest, "__fspath__");
         if (is_path) name = py::str(py::module_::import("os").attr("fspath")(manifest)).cast<std::string>();
@@ -157,7 +168,8 @@ void BindImages(py::module_& m) {
       py::arg("holdout") = 0, py::arg("holdout_seed") = 1,
       py::arg("detector") = NamedImagePipelineOptions().detector,
       py::arg("homography_threshold") = py::none(), py::arg("refine_camera") = false,
-      py::arg("fix_camera") = false, py::arg("distortion") = IntrinsicsOptions().num_distortion,
+      py::arg("fix_camera") = false, py::arg("intrinsics") = py::none(),
+      py::arg("distortion") = IntrinsicsOptions().num_distortion,
       py::arg("fix_k3") = false, py::arg("zero_tangent") = false,
       py::arg("loss") = NamedImagePipelineOptions().loss, py::arg("threads") = 0,
       "The image pipeline; see axzb.calibrate_images.");

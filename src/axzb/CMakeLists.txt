@@ -40,7 +40,7 @@ add_library(axzb_images ${AXZB_IMAGES_SOURCES})
 add_library(axzb::images ALIAS axzb_images)
 set_target_properties(axzb_images PROPERTIES EXPORT_NAME images)
 target_include_directories(axzb_images PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(axzb_images PUBLIC axzb ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
+target_link_libraries(axzb_images PUBLIC axzb axzb_simulation ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
 
 axzb_layer_sources(AXZB_PLANNING_SOURCES planning)
 add_library(axzb_planning ${AXZB_PLANNING_SOURCES})

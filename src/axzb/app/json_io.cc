@@ -295,11 +295,55 @@ std::string ImageCalibrationToJson(const ImageCalibrationResult& r) {
       out["uncertainty"]["camera_covariance"] = cov;
     }
   }
-  out["start"] = {{"method", "ml"},
+  out["start"] = {{"method", r.start_method},
                   {"X", MatrixToJson(r.start_X.ToMatrix())},
                   {"Z", MatrixToJson(r.start_Z.ToMatrix())},
                   {"rms_rotation_deg", r.start_rms_rotation_deg},
                   {"rms_translation", r.start_rms_translation}};
+  json starts = json::array();
+  for (const PoseStart& s : r.starts) {
+    json start = {{"method", s.method}, {"ok", s.ok}};
+    if (!s.ok) {
+      start["message"] = s.message;
+    } else {
+      start["rms_rotation_deg"] = s.rms_rotation_deg;
+      start["rms_translation"] = s.rms_translation;
+      start["image_cost"] = s.image_cost;
+      start["image_rms_px"] = s.image_rms_px;
+      start["refined"] = s.refined;
+      if (s.refined) {
+        start["refined_cost"] = s.refined_cost;
+        if (!s.refine_message.empty()) start["refine_message"] = s.refine_message;
+      }
+      start["chosen"] = s.chosen;
+    }
+    starts.push_back(start);
+  }
+  out["starts"] = starts;
+  json intrinsics = {{"refinement", CameraRefinementToString(r.camera_refinement)},
+                     {"chosen_by", r.camera_choice ? (r.camera_choice->cross_validated ? "cross-validation" : "fallback")
+                                                   : "option"}};
+  if (r.camera_choice) {
+    intrinsics["reason"] = r.camera_choice->reason;
+    intrinsics["folds"] = r.camera_choice->folds;
+    json candidates = json::array();
+    for (const CameraRefinementCandidate& c : r.camera_choice->candidates) {
+      json candidate = {{"refinement", CameraRefinementToString(c.refinement)},
+                        {"ok", c.ok},
+                        {"holdout_rms_px", c.holdout_rms_px},
+                        {"num_points", c.num_points}};
+      if (!c.message.empty()) candidate["message"] = c.message;
+      candidates.push_back(candidate);
+    }
+    intrinsics["candidates"] = candidates;
+  }
+  out["intrinsics"] = intrinsics;
+  out["pnp_median_rms_px"] = r.pnp_median_rms_px;
+  out["refinement"] = {{"iterations", r.refine_iterations},
+                       {"rounds", r.refine_rounds},
+                       {"scene_length", r.scene_length},
+                       {"worst_sigma", {r.observability.worst_sigma(0) * kDegPerRad, r.observability.worst_sigma(1),
+                                        r.observability.worst_sigma(2) * kDegPerRad, r.observability.worst_sigma(3)}}};
   if (r.holdout) {
     json folds = json::array();
     for (const CrossValidationFold& f : r.holdout->folds) {

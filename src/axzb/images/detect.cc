@@ -14,6 +14,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "axzb/images/internal/cores.h"
+
 namespace axzb {
 namespace {
 
@@ -486,13 +488,16 @@ Detection DetectTarget(const cv::Mat& image, const Target& target,
 
 std::vector<Detection> DetectTargets(const std::vector<cv::Mat>& images, const Target& target,
                                      const DetectionOptions& options) {
+  std::string error;
+  if (!ValidInputs(target, options, &error)) return std::vector<Detection>(images.size(), NotFound(error));
+  return internal::DetectTargetsCore(images, target, options);
+}
+
+std::vector<Detection> internal::DetectTargetsCore(const std::vector<cv::Mat>& images,
+                                                   const Target& target,
+                                                   const DetectionOptions& options) {
   const int n = static_cast<int>(images.size());
   std::vector<Detection> out(images.size());
-  std::string error;
-  if (!ValidInputs(target, options, &error)) {
-    for (Detection& d : out) d = NotFound(error);
-    return out;
-  }
   if (n == 0) return out;
   std::atomic<int> next{0};
   const auto worker = [&] {

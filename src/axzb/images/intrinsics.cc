@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "axzb/images/internal/cores.h"
 #include "axzb/images/internal/correspondences.h"
 #include "axzb/images/internal/opencv_util.h"
 
@@ -77,13 +78,27 @@ IntrinsicsResult CalibrateIntrinsics(const Target& target,
                                                "views[" + std::to_string(i) + "]");
     if (!c.ok()) return Failure(c.status, c.message);
   }
+  return internal::CalibrateIntrinsicsCore(target.Points(), views, width, height, options);
+}
+
+IntrinsicsResult internal::CalibrateIntrinsicsCore(const std::vector<Eigen::Vector3d>& points,
+                                                   const std::vector<TargetObservation>& views,
+                                                   int width, int height,
+                                                   const IntrinsicsOptions& options) {
+  std::string error;
+  for (size_t i = 0; i < views.size(); ++i) {
+    if (static_cast<int>(views[i].size()) < kIntrinsicsMinPointsPerView) {
+      return Failure(Status::kTooFewPairs, "views[" + std::to_string(i) + "]: " +
+                                               std::to_string(views[i].size()) + " points, at least " +
+                                               std::to_string(kIntrinsicsMinPointsPerView) + " needed");
+    }
+  }
   if (static_cast<int>(views.size()) < kIntrinsicsMinViews) {
     return Failure(Status::kTooFewPairs, "need at least " + std::to_string(kIntrinsicsMinViews) +
                                              " views of the target, got " +
                                              std::to_string(views.size()));
   }
 
-  const std::vector<Eigen::Vector3d> points = target.Points();
   std::vector<std::vector<cv::Point3f>> object(views.size());  // calibrateCamera reads CV_32F
   std::vector<std::vector<cv::Point2f>> image(views.size());
   int num_points = 0;

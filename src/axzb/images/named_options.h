@@ -1,7 +1,8 @@
 // The image pipeline's options as a user names them (the CLI's flags of
 // calibrate-images, the keywords of the Python calibrate_images): the
-// detector and the loss by name, "refine a given camera" and "hold a
-// calibrated one" as two flags. One mapping onto ImagePipelineOptions.
+// detector, the loss and what to refine of the camera by name, "refine a
+// given camera" and "hold a calibrated one" as two flags. One mapping onto
+// ImagePipelineOptions.
 #ifndef AXZB_IMAGES_NAMED_OPTIONS_H_
 #define AXZB_IMAGES_NAMED_OPTIONS_H_
 
@@ -24,10 +25,18 @@ struct NamedImagePipelineOptions {
   std::optional<double> homography_threshold_px;
   bool refine_camera = false;  // refine a given camera with X and Z
   bool fix_camera = false;     // hold a camera calibrated from the images
+  // What to refine of the camera, given or calibrated ("auto", "refine",
+  // "refine-intrinsics", "hold"; pipeline.h CameraRefinement); empty: the
+  // defaults (auto for a calibrated camera, hold for a given one) as
+  // changed by the two flags above. Not with either flag.
+  std::string intrinsics;
+  // Who calls: messages name options as this caller writes them.
+  Caller caller = Caller::kCpp;
 };
 
-// kInvalidOptions with a one-line message for an unknown detector or loss
-// ("unknown detector 'x' (known: classic, sb)").
+// kInvalidOptions with a one-line message for an unknown detector, loss or
+// intrinsics choice ("unknown detector 'x' (known: classic, sb)"), or an
+// intrinsics choice together with one of the two flags.
 StatusOr<ImagePipelineOptions> ToImagePipelineOptions(const NamedImagePipelineOptions& named);
 
 }  // namespace axzb

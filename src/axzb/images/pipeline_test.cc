@@ -93,10 +93,17 @@ TEST(ImagePipeline, RecoversXAndZFromRenderedImagesWithTheGivenCamera) {
     // ... which is sub-millimetre and a few hundredths of a degree here.
     EXPECT_LT(r.uncertainty->x_rotation_deg(), 0.2);
     EXPECT_LT(r.uncertainty->z_translation(), 2.0);
-    // The refinement on the images beats its pose-level start.
-    const TruthError refined = CompareToTruth(r.X, r.Z, data.truth.X, data.truth.Z);
-    const TruthError start = CompareToTruth(r.start_X, r.start_Z, data.truth.X, data.truth.Z);
-    EXPECT_LT(refined.paper_error, start.paper_error);
+    // The refinement on the images fits them better than every pose-level
+    // start, and one of them was refined into the result.
+    ASSERT_FALSE(r.starts.empty());
+    int chosen = 0;
+    for (const PoseStart& s : r.starts) {
+      EXPECT_TRUE(s.ok) << s.method << ": " << s.message;
+      EXPECT_LE(r.reprojection_rms_px, s.image_rms_px) << s.method;
+      chosen += s.chosen;
+    }
+    EXPECT_EQ(chosen, 1);
+    EXPECT_FALSE(r.start_method.empty());
     EXPECT_LT(r.reprojection_rms_px, 0.5);
     for (const ImageStationReport& s : r.stations) {
       EXPECT_TRUE(s.detected && s.used) << s.image << ": " << s.reason;
@@ -109,8 +116,12 @@ TEST(ImagePipeline, RecoversXAndZFromRenderedImagesWithTheGivenCamera) {
 // and Z; the intrinsics land within their reported deviations.
 TEST(ImagePipeline, CalibratesTheCameraFromTheImagesToo) {
   const Rendered data = Render(CameraSetup::kEyeInHand, 16, 5, Chessboard());
-  const ImageCalibrationResult r = CalibrateImages(SyntheticDataset(data.truth, false), data.images);
+  ImagePipelineOptions o;
+  o.calibrated_camera = CameraRefinement::kRefine;
+  const ImageCalibrationResult r = CalibrateImages(SyntheticDataset(data.truth, false), data.images, o);
   ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.camera_refinement, CameraRefinement::kRefine);
+  EXPECT_FALSE(r.camera_choice.has_value());
   EXPECT_TRUE(r.camera_calibrated);
   EXPECT_TRUE(r.camera_refined);
   ASSERT_TRUE(r.uncertainty.has_value());
@@ -123,6 +134,49 @@ TEST(ImagePipeline, CalibratesTheCameraFromTheImagesToo) {
     const double sigma = std::sqrt(r.camera_covariance(k, k));
     EXPECT_LT(std::abs(estimate[k] - truth[k]), 4.0 * sigma + 1e-9) << "intrinsic " << k;
     EXPECT_LT(sigma, 3.0) << "intrinsic " << k;  // pixels: determined
+  }
+}
+
+// The default for a camera calibrated from the images: the data choose
+// what to refine, by cross-validation on the stations, and say why.
+TEST(ImagePipeline, ChoosesWhatToRefineByCrossValidation) {
+  const Rendered data = Render(CameraSetup::kEyeToHand, 14, 21, Chessboard());
+  const ImageCalibrationResult r = CalibrateImages(SyntheticDataset(data.truth, false), data.images);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_TRUE(r.camera_choice.has_value());
+  const CameraRefinementChoice& choice = *r.camera_choice;
+  EXPECT_TRUE(choice.cross_validated) << choice.reason;
+  EXPECT_EQ(choice.folds, 5);
+  EXPECT_EQ(choice.chosen, r.camera_refinement);
+  ASSERT_EQ(choice.candidates.size(), 3u);
+  double best = 1e300;
+  for (const CameraRefinementCandidate& c : choice.candidates) {
+    EXPECT_TRUE(c.ok) << c.message;
+    EXPECT_GT(c.num_points, 0);
+    EXPECT_TRUE(std::isfinite(c.holdout_rms_px));
+    best = std::min(best, c.holdout_rms_px);
+  }
+  for (const CameraRefinementCandidate& c : choice.candidates) {
+    if (c.refinement == choice.chosen) EXPECT_LE(c.holdout_rms_px, 1.005 * best);
+  }
+  EXPECT_NE(choice.reason.find(CameraRefinementToString(choice.chosen)), std::string::npos) << choice.reason;
+  EXPECT_NE(choice.reason.find("cross-validation"), std::string::npos) << choice.reason;
+  ASSERT_TRUE(r.uncertainty.has_value());
+  EXPECT_LT(Nees(r, data.truth), ChiSquareQuantile(12, 0.999));
+}
+
+// calibrateCamera's intrinsics held are not exact: their error is in the
+// reported uncertainty of X and Z (refine.h), which stays honest.
+TEST(ImagePipeline, HoldingACalibratedCameraCountsItsError) {
+  for (uint64_t seed : {5, 23}) {
+    const Rendered data = Render(CameraSetup::kEyeInHand, 12, seed, Chessboard());
+    ImagePipelineOptions o;
+    o.calibrated_camera = CameraRefinement::kHold;
+    const ImageCalibrationResult r = CalibrateImages(SyntheticDataset(data.truth, false), data.images, o);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_FALSE(r.camera_refined);
+    ASSERT_TRUE(r.uncertainty.has_value());
+    EXPECT_LT(Nees(r, data.truth), ChiSquareQuantile(12, 0.999)) << "seed " << seed;
   }
 }
 

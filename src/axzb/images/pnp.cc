@@ -8,6 +8,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "axzb/core/so3.h"
+#include "axzb/images/internal/cores.h"
 #include "axzb/images/internal/correspondences.h"
 #include "axzb/images/internal/opencv_util.h"
 
@@ -38,8 +39,16 @@ PnPResult EstimateCameraFromTarget(const Target& target, const TargetObservation
   const Check check =
       internal::CheckObservation(target, observation, kPnPMinPoints, "observation");
   if (!check.ok()) return Failure(check.status, check.message);
+  return internal::PnPCore(target.Points(), observation, camera);
+}
 
-  const std::vector<Eigen::Vector3d> points = target.Points();
+PnPResult internal::PnPCore(const std::vector<Eigen::Vector3d>& points,
+                            const TargetObservation& observation, const CameraModel& camera) {
+  if (static_cast<int>(observation.size()) < kPnPMinPoints) {
+    return Failure(Status::kTooFewPairs, "observation: " + std::to_string(observation.size()) +
+                                             " points, at least " + std::to_string(kPnPMinPoints) +
+                                             " needed");
+  }
   const internal::Correspondences c = internal::MakeCorrespondences(points, observation);
   if (Spread(c.object) < 1e-9) {
     return Failure(Status::kDegenerate,

@@ -7,11 +7,14 @@
 #include <limits>
 #include <memory>
 
+#include <Eigen/QR>
 #include <ceres/ceres.h>
 
+#include "axzb/core/problem.h"
 #include "axzb/core/random.h"
 #include "axzb/core/so3.h"
 #include "axzb/core/validate.h"
+#include "axzb/images/internal/refine_core.h"
 #include "axzb/images/internal/refine_problem.h"
 #include "axzb/images/internal/reprojection.h"
 #include "axzb/model/metrics.h"
@@ -46,6 +49,8 @@ bool RefineOptions::IsValid(std::string* error) const {
   }
   if (max_rounds < 1) return fail("max_rounds must be at least 1");
   if (max_iterations < 1) return fail("max_iterations must be at least 1");
+  std::string sub;
+  if (!observability.IsValid(&sub) || !motion.IsValid(&sub)) return fail(sub);
   return true;
 }
 
@@ -133,7 +138,7 @@ double ChiSquareUpperQuantile(double nu, double p) {
   return nu * c * c * c;
 }
 
-// The refinement state of one round's problem.
+// The manifolds of the camera's blocks and the sizes of their tangents.
 struct Blocks {
   RigidManifold rigid;
   std::unique_ptr<IntrinsicsManifold> intrinsics;  // null: Euclidean
@@ -181,377 +186,562 @@ Eigen::MatrixXd AmbientFromTangent(const ceres::Manifold* manifold, const double
   return P;
 }
 
+bool AllInFront(const ImageLinearization& l) {
+  return std::all_of(l.in_front.begin(), l.in_front.end(), [](bool b) { return b; });
+}
+
+// One refinement: the images (of the stations with points), the parameter
+// blocks, which stations the current round uses.
+struct Refinement {
+  Refinement(CameraSetup s, const RefineOptions& o) : setup(s), options(o) {}
+  CameraSetup setup;
+  const RefineOptions& options;
+  std::vector<int> with_points;    // image j is station with_points[j]
+  std::vector<ImagePoints> images;
+  RefineParameters params;
+  Blocks blocks;
+  int nd = 0;
+  int num_parameters = 0;
+  std::vector<bool> used;  // per image
+
+  std::vector<ImageLinearization> Linearize(bool jacobians) const {
+    std::vector<ImageLinearization> lin(images.size());
+    for (size_t j = 0; j < images.size(); ++j) {
+      lin[j] = LinearizeImage(setup, params.X(), params.Z(), params.K(), params.distortion, images[j],
+                              jacobians);
+    }
+    return lin;
+  }
+  int NumUsed() const { return static_cast<int>(std::count(used.begin(), used.end(), true)); }
+  int PointsUsed() const {
+    int m = 0;
+    for (size_t j = 0; j < images.size(); ++j) m += used[j] ? static_cast<int>(images[j].pixels.size()) : 0;
+    return m;
+  }
+};
+
 // The robust pixel sigma of the header over the used stations' residuals.
-double RobustSigma(const std::vector<Eigen::VectorXd>& residuals, const std::vector<bool>& used,
+double RobustSigma(const std::vector<ImageLinearization>& lin, const std::vector<bool>& used,
                    int num_parameters, double floor) {
   std::vector<double> a;
-  for (size_t i = 0; i < residuals.size(); ++i) {
-    if (!used[i]) continue;
-    for (Eigen::Index k = 0; k < residuals[i].size(); ++k) a.push_back(std::abs(residuals[i](k)));
+  for (size_t j = 0; j < lin.size(); ++j) {
+    if (!used[j]) continue;
+    for (Eigen::Index k = 0; k < lin[j].residuals.size(); ++k) a.push_back(std::abs(lin[j].residuals(k)));
   }
   const double n = static_cast<double>(a.size());
   const double mad = 1.482602218505602 * Median(std::move(a));
   return std::max(floor, mad * std::sqrt(n / std::max(1.0, n - num_parameters)));
 }
 
+// Why the flange rotations of the images flagged in `use` leave X and Z
+// undetermined (MotionReason), empty when they do not.
+std::string MotionReasonOf(const Refinement& r, const std::vector<bool>& use) {
+  std::vector<Eigen::Matrix3d> rotations;
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    if (use[j]) rotations.push_back(r.images[j].base_from_flange.rotation);
+  }
+  return MotionReason(SummarizeMotion(rotations, r.options.motion), r.options.motion);
+}
+
+// One round: Levenberg-Marquardt on the used images with the loss at
+// `scale` px; the parameters move in place.
+ceres::Solver::Summary SolveRound(Refinement& r, double scale) {
+  std::vector<ImagePoints> round_images;
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    if (r.used[j]) round_images.push_back(r.images[j]);
+  }
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (r.options.loss == RefineLoss::kHuber) loss = std::make_unique<ceres::HuberLoss>(scale);
+
+  ReprojectionCache cache(r.setup, round_images, r.params);
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.evaluation_callback = &cache;
+  ceres::Problem problem(problem_options);
+  std::vector<double*> parameter_blocks = {r.params.x, r.params.z, r.params.intrinsics};
+  if (r.nd > 0) parameter_blocks.push_back(r.params.distortion.data());
+  for (size_t j = 0; j < round_images.size(); ++j) {
+    for (int k = 0; k < static_cast<int>(round_images[j].pixels.size()); ++k) {
+      problem.AddResidualBlock(new PointCost(cache, j, k, r.nd), loss.get(), parameter_blocks);
+    }
+  }
+  problem.SetManifold(r.params.x, &r.blocks.rigid);
+  problem.SetManifold(r.params.z, &r.blocks.rigid);
+  if (!r.blocks.intrinsics_free) {
+    problem.SetParameterBlockConstant(r.params.intrinsics);
+  } else if (r.blocks.intrinsics) {
+    problem.SetManifold(r.params.intrinsics, r.blocks.intrinsics.get());
+  }
+  if (r.nd > 0) {
+    if (!r.blocks.distortion_free) {
+      problem.SetParameterBlockConstant(r.params.distortion.data());
+    } else if (r.blocks.distortion) {
+      problem.SetManifold(r.params.distortion.data(), r.blocks.distortion.get());
+    }
+  }
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  solver_options.max_num_iterations = r.options.max_iterations;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.jacobi_scaling = true;
+  solver_options.function_tolerance = 1e-10;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  return summary;
+}
+
+// The next round's stations by the outlier rule of the header, judged on
+// every image with points; `warnings` gets why a rejection was withheld.
+std::vector<bool> NextUsed(const Refinement& r, const std::vector<ImageLinearization>& lin,
+                           const std::vector<double>& rms, double sigma, std::string* warning,
+                           std::vector<std::string>* reasons, int round) {
+  const RefineOptions& o = r.options;
+  std::vector<double> used_rms;
+  std::vector<bool> in_front(r.images.size());
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    in_front[j] = AllInFront(lin[j]);
+    if (r.used[j] && in_front[j]) used_rms.push_back(rms[j]);
+  }
+  const double median = Median(used_rms);
+  std::vector<bool> next = in_front;
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    if (!in_front[j]) {
+      (*reasons)[j] = "the estimate of round " + std::to_string(round) + " puts target points behind the camera";
+      continue;
+    }
+    const double m = static_cast<double>(r.images[j].pixels.size());
+    const double chi = sigma * std::sqrt(ChiSquareUpperQuantile(2.0 * m, o.outlier_probability) / m);
+    if (o.reject_outlier_stations && rms[j] > std::max(o.outlier_median_factor * median, chi)) {
+      next[j] = false;
+      (*reasons)[j] =
+          Format("reprojection RMS %.3g px, %.3gx the median (%.3g px) of the used stations: left out",
+                 rms[j], rms[j] / median, median) +
+          " in round " + std::to_string(round);
+    }
+  }
+  const int n = static_cast<int>(r.images.size());
+  const int kept = static_cast<int>(std::count(next.begin(), next.end(), true));
+  const int front = static_cast<int>(std::count(in_front.begin(), in_front.end(), true));
+  if (kept == front) return next;
+  if (kept < std::max(3, (n + 1) / 2)) {
+    *warning = "refine: " + std::to_string(front - kept) + " of " + std::to_string(front) +
+               " stations look like outliers; too many to leave out, all kept (the robot poses or "
+               "the camera model may be wrong)";
+    return in_front;
+  }
+  const std::string reason = MotionReasonOf(r, next);
+  if (!reason.empty() && MotionReasonOf(r, in_front).empty()) {
+    *warning = "refine: " + std::to_string(front - kept) + " of " + std::to_string(front) +
+               " stations look like outliers, but without them " + reason + ": all kept";
+    return in_front;
+  }
+  return next;
+}
+
+// H = J^T J over the used points, tangent parameters (w_X, v_X, w_Z, v_Z,
+// free intrinsics, free distortion), and the ambient-from-tangent maps of
+// the camera's blocks.
+struct Linearized {
+  Eigen::MatrixXd H;
+  Eigen::MatrixXd P_int, P_dist;
+};
+
+// An image's d r / d (tangent parameters).
+Eigen::MatrixXd ImageJacobian(const ImageLinearization& l, const Eigen::MatrixXd& P_int,
+                              const Eigen::MatrixXd& P_dist) {
+  Eigen::MatrixXd J(l.residuals.size(), 12 + P_int.cols() + P_dist.cols());
+  J.leftCols<12>() = l.pose;
+  J.middleCols(12, P_int.cols()) = l.intrinsics * P_int;
+  J.rightCols(P_dist.cols()) = l.distortion * P_dist;
+  return J;
+}
+
+// The ambient-from-tangent maps of the camera's free blocks.
+void CameraMaps(const Refinement& r, const Blocks& blocks, Eigen::MatrixXd* P_int, Eigen::MatrixXd* P_dist) {
+  *P_int = blocks.intrinsics_free ? AmbientFromTangent(blocks.intrinsics.get(), r.params.intrinsics, 4)
+                                  : Eigen::MatrixXd(4, 0);
+  *P_dist = blocks.distortion_free
+                ? AmbientFromTangent(blocks.distortion.get(), r.params.distortion.data(), r.nd)
+                : Eigen::MatrixXd(r.nd, 0);
+}
+
+Linearized Information(const Refinement& r, const std::vector<ImageLinearization>& lin) {
+  Linearized out;
+  CameraMaps(r, r.blocks, &out.P_int, &out.P_dist);
+  const int p = r.num_parameters;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, p);
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    if (!r.used[j]) continue;
+    const Eigen::MatrixXd J = ImageJacobian(lin[j], out.P_int, out.P_dist);
+    H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+  }
+  out.H = H.selfadjointView<Eigen::Lower>();
+  return out;
+}
+
+// A symmetric positive semidefinite matrix's pseudo-inverse (eigenvalues
+// below 1e-12 of the largest dropped).
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& S) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+  const double top = eig.eigenvalues().size() ? eig.eigenvalues().maxCoeff() : 0.0;
+  Eigen::VectorXd inv = eig.eigenvalues();
+  for (Eigen::Index k = 0; k < inv.size(); ++k) inv(k) = inv(k) > 1e-12 * top ? 1.0 / inv(k) : 0.0;
+  return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+// The covariance of the free parameters with the error of the held
+// camera parameters that calibrateCamera estimated propagated (header);
+// nullopt when nothing is held or A is singular.
+std::optional<Eigen::MatrixXd> PropagatedCovariance(const Refinement& r,
+                                                    const std::vector<ImageLinearization>& lin,
+                                                    const Linearized& L, double sigma2) {
+  RefineOptions all = r.options;
+  all.refine_intrinsics = true;
+  all.refine_distortion = true;
+  const Blocks k_blocks = MakeBlocks(all, r.nd);
+  Eigen::MatrixXd K_int, K_dist;
+  CameraMaps(r, k_blocks, &K_int, &K_dist);
+  const int qi = static_cast<int>(K_int.cols()), q = qi + static_cast<int>(K_dist.cols());
+  std::vector<int> held;
+  for (int k = 0; k < q; ++k) {
+    if ((k < qi && !r.blocks.intrinsics_free) || (k >= qi && !r.blocks.distortion_free)) held.push_back(k);
+  }
+  if (held.empty()) return std::nullopt;
+  const InformationInverse<Eigen::Dynamic> A_inverse = InvertInformation<Eigen::Dynamic>(L.H);
+  if (A_inverse.singular) return std::nullopt;
+  const int p = r.num_parameters;
+  const int camera_block = r.setup == CameraSetup::kEyeInHand ? 0 : 6;  // X or Z moves the camera
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(q, q), M = Eigen::MatrixXd::Zero(p, q), Hk = Eigen::MatrixXd::Zero(p, q);
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    if (!r.used[j]) continue;
+    const Eigen::MatrixXd J = ImageJacobian(lin[j], L.P_int, L.P_dist);
+    Eigen::MatrixXd Jk(J.rows(), q);
+    Jk.leftCols(qi) = lin[j].intrinsics * K_int;
+    Jk.rightCols(q - qi) = lin[j].distortion * K_dist;
+    const Eigen::MatrixXd Jp = lin[j].pose.middleCols(camera_block, 6);
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Jp);
+    const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(Jp.rows(), 6);
+    const Eigen::MatrixXd PJk = Jk - Q * (Q.transpose() * Jk);
+    B += Jk.transpose() * PJk;
+    M += J.transpose() * PJk;
+    Hk += J.transpose() * Jk;
+  }
+  const Eigen::MatrixXd B_inverse = PseudoInverse(0.5 * (B + B.transpose()));
+  const int h = static_cast<int>(held.size());
+  Eigen::MatrixXd H_th(p, h), Binv_hh(h, h), Binv_kh(q, h);
+  for (int a = 0; a < h; ++a) {
+    H_th.col(a) = Hk.col(held[a]);
+    Binv_kh.col(a) = B_inverse.col(held[a]);
+    for (int b = 0; b < h; ++b) Binv_hh(a, b) = B_inverse(held[a], held[b]);
+  }
+  const Eigen::MatrixXd cross = M * Binv_kh * H_th.transpose();
+  const Eigen::MatrixXd inner = L.H + H_th * Binv_hh * H_th.transpose() + cross + cross.transpose();
+  const Eigen::MatrixXd C = sigma2 * A_inverse.covariance * inner * A_inverse.covariance;
+  return Eigen::MatrixXd(0.5 * (C + C.transpose()));
+}
+
+// The marginal covariance of (w_X, v_X, w_Z, v_Z) from F, also when only
+// the nuisance parameters are undetermined (header); nullopt otherwise.
+std::optional<Eigen::Matrix<double, 12, 12>> MarginalCovariance(const Eigen::MatrixXd& F) {
+  const InformationInverse<Eigen::Dynamic> inverse = InvertInformation<Eigen::Dynamic>(F);
+  if (!inverse.singular) return Eigen::Matrix<double, 12, 12>(inverse.covariance.topLeftCorner<12, 12>());
+  const int q = static_cast<int>(F.rows()) - 12;
+  if (q <= 0) return std::nullopt;
+  const Eigen::MatrixXd Fnn = F.bottomRightCorner(q, q);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Fnn);
+  const double top = eig.eigenvalues().maxCoeff();
+  Eigen::VectorXd inv = eig.eigenvalues();
+  for (int k = 0; k < q; ++k) inv(k) = inv(k) > 1e-12 * top ? 1.0 / inv(k) : 0.0;
+  const Eigen::MatrixXd pinv = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  const Eigen::Matrix<double, 12, 12> schur =
+      F.topLeftCorner<12, 12>() - F.topRightCorner(12, q) * pinv * F.bottomLeftCorner(q, 12);
+  const InformationInverse<12> marginal = InvertInformation<12>(schur);
+  if (marginal.singular) return std::nullopt;
+  return marginal.covariance;
+}
+
+// The scene's size: CharacteristicLength of the pairs (A_i, B_i) the
+// estimate predicts at the used stations.
+double SceneLength(const Refinement& r) {
+  std::vector<PosePair> pairs;
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    if (!r.used[j]) continue;
+    const Rigid3& B = r.images[j].base_from_flange;
+    pairs.push_back({PoseA(r.setup, CameraFromTarget(r.setup, r.params.X(), r.params.Z(), B)), B});
+  }
+  return CharacteristicLength(pairs);
+}
+
+// Uncertainty and observability at the final estimate (header); the
+// result's status becomes kDegenerate when X or Z is not determined.
+void Assess(const Refinement& r, const std::vector<ImageLinearization>& lin, double sigma2,
+            RefineResult& result) {
+  const Linearized L = Information(r, lin);
+  Eigen::MatrixXd F = L.H / std::max(sigma2, 1e-300);
+  // With held parameters from calibrateCamera, the covariance that counts
+  // their error, and its information.
+  std::optional<Eigen::MatrixXd> propagated;
+  if (r.options.camera_from_these_images) propagated = PropagatedCovariance(r, lin, L, sigma2);
+  if (propagated) {
+    const InformationInverse<Eigen::Dynamic> inverse = InvertInformation<Eigen::Dynamic>(*propagated);
+    if (inverse.singular) {
+      propagated.reset();
+    } else {
+      F = inverse.covariance;
+    }
+  }
+  result.scene_length = SceneLength(r);
+  result.observability = AssessObservability(F, result.scene_length, r.options.observability);
+  if (r.options.check_observability && !result.observability.determined()) {
+    const std::string text = DescribeUndetermined(result.observability.undetermined.front(),
+                                                  result.scene_length, SetupFrames(r.setup),
+                                                  MotionReasonOf(r, r.used));
+    result.status = Status::kDegenerate;
+    result.message = "refine: " + text;
+    return;
+  }
+  if (!r.options.compute_uncertainty) return;
+  const int p = r.num_parameters;
+  Eigen::MatrixXd camera_block;  // of the tangent parameters after X and Z
+  if (propagated) {
+    Uncertainty u;
+    u.covariance = propagated->topLeftCorner<12, 12>();
+    result.uncertainty = u;
+    if (p > 12) camera_block = propagated->bottomRightCorner(p - 12, p - 12);
+  } else {
+    const std::optional<Eigen::Matrix<double, 12, 12>> C = MarginalCovariance(F);
+    if (!C) {
+      result.warnings.push_back(
+          "refine: no uncertainty: the images do not determine X, Z and the free intrinsics "
+          "(singular information matrix)");
+      return;
+    }
+    Uncertainty u;
+    u.covariance = *C;
+    result.uncertainty = u;
+    if (p == 12) return;
+    const InformationInverse<Eigen::Dynamic> inverse = InvertInformation<Eigen::Dynamic>(F);
+    if (inverse.singular) {
+      result.warnings.push_back(
+          "refine: the images do not determine every free intrinsic (singular information "
+          "matrix outside X and Z): no covariance of the camera; hold the camera or its distortion");
+      return;
+    }
+    camera_block = inverse.covariance.bottomRightCorner(p - 12, p - 12);
+  }
+  if (p == 12) return;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4 + r.nd, p - 12);
+  A.topLeftCorner(4, L.P_int.cols()) = L.P_int;
+  A.bottomRightCorner(r.nd, L.P_dist.cols()) = L.P_dist;
+  result.camera_covariance = A * camera_block * A.transpose();
+}
+
 }  // namespace
 
-RefineResult RefineOnImages(CameraSetup setup, const Target& target, const CameraModel& camera,
-                            const std::vector<StationObservation>& stations, const Rigid3& X0,
-                            const Rigid3& Z0, const RefineOptions& options) {
+namespace internal {
+
+RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& points,
+                        const CameraModel& camera, const std::vector<StationObservation>& stations,
+                        const Rigid3& X0, const Rigid3& Z0, const RefineOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   RefineResult result;
-  const auto fail = [&result](Status status, const std::string& message) {
-    result.status = status;
-    result.message = message;
-    return result;
-  };
-  std::string error;
-  if (!options.IsValid(&error)) return fail(Status::kInvalidOptions, error);
-  if (!camera.IsValid(&error)) return fail(Status::kInvalidInput, error);
-  Check check = CheckRigid(X0, "initial X");
-  if (check.ok()) check = CheckRigid(Z0, "initial Z");
-  if (check.ok()) check = CheckStations(target, stations);
-  if (!check.ok()) return fail(check.status, check.message);
-
-  const std::vector<Eigen::Vector3d> points = target.Points();
   const size_t n = stations.size();
   result.stations.resize(n);
-  std::vector<int> with_points;
+  Refinement r(setup, options);
   for (size_t i = 0; i < n; ++i) {
     result.stations[i].num_points = static_cast<int>(stations[i].observation.size());
     result.stations[i].rms_px = kNaN;
     if (stations[i].observation.size() == 0) {
       result.stations[i].reason = "not detected";
     } else {
-      with_points.push_back(static_cast<int>(i));
+      r.with_points.push_back(static_cast<int>(i));
+      r.images.push_back(Gather(points, stations[i]));
     }
   }
-  if (with_points.size() < 3) {
-    return fail(Status::kTooFewPairs, "refine: " + std::to_string(with_points.size()) +
-                                          " stations with detected points; at least 3 needed");
+  if (r.with_points.size() < 3) {
+    return Failure(Status::kTooFewPairs, "refine: " + std::to_string(r.with_points.size()) +
+                                             " stations with detected points; at least 3 needed");
   }
-  // images[j] is station with_points[j].
-  std::vector<ImagePoints> images;
-  images.reserve(with_points.size());
-  for (int i : with_points) images.push_back(Gather(points, stations[i]));
-
-  Rigid3 X(ProjectToSO3(X0.rotation), X0.translation);
-  Rigid3 Z(ProjectToSO3(Z0.rotation), Z0.translation);
   std::vector<double> dist = camera.dist;
   if (options.refine_distortion && dist.empty()) dist.assign(5, 0.0);  // k1 k2 p1 p2 k3 = 0
-  const int nd = static_cast<int>(dist.size());
-  Blocks blocks = MakeBlocks(options, nd);
-  const int num_parameters = 12 + blocks.intrinsics_tangent + blocks.distortion_tangent;
+  r.nd = static_cast<int>(dist.size());
+  r.blocks = MakeBlocks(options, r.nd);
+  r.num_parameters = 12 + r.blocks.intrinsics_tangent + r.blocks.distortion_tangent;
+  r.params = RefineParameters::From(Rigid3(ProjectToSO3(X0.rotation), X0.translation),
+                                    Rigid3(ProjectToSO3(Z0.rotation), Z0.translation), camera.K, dist);
 
-  RefineParameters params = RefineParameters::From(X, Z, camera.K, dist);
-  const auto evaluate = [&](bool jacobians) {
-    std::vector<ImageLinearization> lin(images.size());
-    for (size_t j = 0; j < images.size(); ++j) {
-      lin[j] = LinearizeImage(setup, params.X(), params.Z(), params.K(), params.distortion,
-                              images[j], jacobians);
+  // Stations the start puts behind the camera cannot enter the first round.
+  std::vector<ImageLinearization> lin = r.Linearize(false);
+  r.used.assign(r.images.size(), true);
+  std::vector<std::string> reasons(r.images.size());
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    if (!AllInFront(lin[j])) {
+      r.used[j] = false;
+      reasons[j] = "the start (X0, Z0) puts target points behind the camera";
     }
-    return lin;
-  };
-  const auto all_in_front = [](const ImageLinearization& l) {
-    return std::all_of(l.in_front.begin(), l.in_front.end(), [](bool b) { return b; });
-  };
-
-  // Stations the start puts behind the camera cannot enter the problem.
-  std::vector<bool> used(images.size(), true);
-  std::vector<ImageLinearization> lin = evaluate(false);
-  int num_used = 0, points_used = 0;
-  for (size_t j = 0; j < images.size(); ++j) {
-    if (!all_in_front(lin[j])) {
-      used[j] = false;
-      result.stations[with_points[j]].reason =
-          "the start (X0, Z0) puts target points behind the camera";
-      continue;
-    }
-    ++num_used;
-    points_used += static_cast<int>(images[j].pixels.size());
   }
-  if (num_used < 3) {
-    return fail(Status::kInvalidInput,
-                "refine: the start (X0, Z0) puts the target behind the camera at " +
-                    std::to_string(images.size() - num_used) + " of " +
-                    std::to_string(images.size()) + " stations; fewer than 3 usable");
+  if (r.NumUsed() < 3) {
+    return Failure(Status::kInvalidInput,
+                   "refine: the start (X0, Z0) puts the target behind the camera at " +
+                       std::to_string(r.images.size() - r.NumUsed()) + " of " +
+                       std::to_string(r.images.size()) + " stations; fewer than 3 usable");
   }
-  if (2 * points_used <= num_parameters) {
-    return fail(Status::kTooFewPairs, "refine: " + std::to_string(points_used) +
-                                          " points cannot determine " +
-                                          std::to_string(num_parameters) + " parameters");
+  if (2 * r.PointsUsed() <= r.num_parameters) {
+    return Failure(Status::kTooFewPairs, "refine: " + std::to_string(r.PointsUsed()) +
+                                             " points cannot determine " +
+                                             std::to_string(r.num_parameters) + " parameters");
   }
 
-  const auto residuals_of = [](const std::vector<ImageLinearization>& l) {
-    std::vector<Eigen::VectorXd> r(l.size());
-    for (size_t j = 0; j < l.size(); ++j) r[j] = l[j].residuals;
-    return r;
-  };
-  double sigma = RobustSigma(residuals_of(lin), used, num_parameters, options.min_pixel_sigma);
-  std::unique_ptr<ceres::LossFunction> loss;
-
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-12;
-  solver_options.parameter_tolerance = 1e-12;
-
+  double sigma = RobustSigma(lin, r.used, r.num_parameters, options.min_pixel_sigma);
+  result.converged = true;
   for (int round = 1; round <= options.max_rounds; ++round) {
     result.rounds = round;
-    std::vector<ImagePoints> round_images;
-    for (size_t j = 0; j < images.size(); ++j) {
-      if (used[j]) round_images.push_back(images[j]);
-    }
     const double scale = options.loss_scale_sigmas * sigma;
-    loss.reset();
-    if (options.loss == RefineLoss::kHuber) loss = std::make_unique<ceres::HuberLoss>(scale);
-    result.loss_scale_px = loss ? scale : 0.0;
-
-    ReprojectionCache cache(setup, round_images, params);
-    ceres::Problem::Options problem_options;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.evaluation_callback = &cache;
-    ceres::Problem problem(problem_options);
-    std::vector<double*> parameter_blocks = {params.x, params.z, params.intrinsics};
-    if (nd > 0) parameter_blocks.push_back(params.distortion.data());
-    for (size_t j = 0; j < round_images.size(); ++j) {
-      for (int k = 0; k < static_cast<int>(round_images[j].pixels.size()); ++k) {
-        problem.AddResidualBlock(new PointCost(cache, j, k, nd), loss.get(), parameter_blocks);
-      }
-    }
-    problem.SetManifold(params.x, &blocks.rigid);
-    problem.SetManifold(params.z, &blocks.rigid);
-    if (!blocks.intrinsics_free) {
-      problem.SetParameterBlockConstant(params.intrinsics);
-    } else if (blocks.intrinsics) {
-      problem.SetManifold(params.intrinsics, blocks.intrinsics.get());
-    }
-    if (nd > 0) {
-      if (!blocks.distortion_free) {
-        problem.SetParameterBlockConstant(params.distortion.data());
-      } else if (blocks.distortion) {
-        problem.SetManifold(params.distortion.data(), blocks.distortion.get());
-      }
-    }
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
-    if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
-      return fail(Status::kNoConvergence, "refine: the solver failed: " + summary.message);
-    }
+    result.loss_scale_px = options.loss == RefineLoss::kHuber ? scale : 0.0;
+    const ceres::Solver::Summary summary = SolveRound(r, scale);
     result.iterations += static_cast<int>(summary.iterations.size()) - 1;
-    if (summary.termination_type == ceres::NO_CONVERGENCE) {
-      result.warnings.push_back("refine: round " + std::to_string(round) + " stopped after " +
-                                std::to_string(options.max_iterations) +
-                                " iterations before converging");
+    if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
+      return Failure(Status::kNoConvergence, "refine: the solver failed: " + summary.message);
     }
-
-    // Statistics at the round's estimate, and the stations to leave out.
-    lin = evaluate(false);
-    sigma = RobustSigma(residuals_of(lin), used, num_parameters, options.min_pixel_sigma);
-    std::vector<double> rms(images.size(), kNaN), used_rms;
-    for (size_t j = 0; j < images.size(); ++j) {
-      if (!all_in_front(lin[j])) continue;
-      rms[j] = std::sqrt(lin[j].residuals.squaredNorm() / images[j].pixels.size());
-      if (used[j]) used_rms.push_back(rms[j]);
+    if (summary.termination_type != ceres::CONVERGENCE) {
+      result.converged = false;
+      result.status = Status::kNoConvergence;
+      result.message = "refine: round " + std::to_string(round) + " did not converge in " +
+                       std::to_string(options.max_iterations) +
+                       " iterations (the stations may not determine X and Z, or the start is far off)";
+      break;
     }
-    const double median = Median(used_rms);
-    std::vector<size_t> flagged;
-    if (options.reject_outlier_stations && round < options.max_rounds) {
-      for (size_t j = 0; j < images.size(); ++j) {
-        if (!used[j]) continue;
-        const double m = static_cast<double>(images[j].pixels.size());
-        const double chi = sigma * std::sqrt(ChiSquareUpperQuantile(2.0 * m, options.outlier_probability) / m);
-        if (rms[j] > std::max(options.outlier_median_factor * median, chi)) flagged.push_back(j);
-      }
-      const int remaining = num_used - static_cast<int>(flagged.size());
-      if (!flagged.empty() && remaining < std::max(3, (num_used + 1) / 2)) {
-        result.warnings.push_back(
-            "refine: " + std::to_string(flagged.size()) + " of " + std::to_string(num_used) +
-            " stations look like outliers; too many to leave out, all kept (the start, the "
-            "robot poses or the camera model may be wrong)");
-        flagged.clear();
-      }
+    // Statistics at the round's estimate, and the stations of the next.
+    lin = r.Linearize(false);
+    sigma = RobustSigma(lin, r.used, r.num_parameters, options.min_pixel_sigma);
+    if (round == options.max_rounds) break;
+    std::vector<double> rms(r.images.size(), kNaN);
+    for (size_t j = 0; j < r.images.size(); ++j) {
+      if (AllInFront(lin[j])) rms[j] = std::sqrt(lin[j].residuals.squaredNorm() / r.images[j].pixels.size());
     }
-    for (size_t j : flagged) {
-      used[j] = false;
-      --num_used;
-      result.stations[with_points[j]].reason =
-          Format("reprojection RMS %.3g px, %.3gx the median (%.3g px) of the used stations: left out",
-                 rms[j], rms[j] / median, median) +
-          " in round " + std::to_string(round);
+    std::string warning;
+    std::vector<std::string> next_reasons(r.images.size());
+    const std::vector<bool> next = NextUsed(r, lin, rms, sigma, &warning, &next_reasons, round);
+    if (std::count(next.begin(), next.end(), true) < 3) {
+      return Failure(Status::kInvalidInput, "refine: the estimate of round " + std::to_string(round) +
+                                                " puts the target behind the camera at all but " +
+                                                std::to_string(std::count(next.begin(), next.end(), true)) +
+                                                " stations");
     }
+    if (!warning.empty()) result.warnings.push_back(warning);
     const double new_scale = options.loss_scale_sigmas * sigma;
-    const bool scale_settled = !loss || (new_scale > 0.8 * scale && new_scale < 1.25 * scale);
-    if (flagged.empty() && scale_settled) break;
+    const bool scale_settled =
+        options.loss != RefineLoss::kHuber || (new_scale > 0.8 * scale && new_scale < 1.25 * scale);
+    const bool same = next == r.used;
+    r.used = next;
+    for (size_t j = 0; j < r.images.size(); ++j) reasons[j] = next[j] ? "" : next_reasons[j];
+    if (same && scale_settled) break;
   }
 
   // The final estimate and its report.
-  result.X = params.X();
-  result.Z = params.Z();
+  result.X = r.params.X();
+  result.Z = r.params.Z();
   result.camera = camera;
-  result.camera.K = params.K();
-  result.camera.dist = params.distortion;
+  result.camera.K = r.params.K();
+  result.camera.dist = r.params.distortion;
+  std::string error;
   if (!result.camera.IsValid(&error)) {
-    return fail(Status::kNoConvergence, "refine: the refined camera is not valid (" + error + ")");
+    return Failure(Status::kNoConvergence, "refine: the refined camera is not valid (" + error + ")");
   }
-  lin = evaluate(options.compute_uncertainty);
+  const bool jacobians = options.compute_uncertainty || options.check_observability;
+  lin = r.Linearize(jacobians);
   double sum_squares = 0.0;
-  result.used_stations = 0;
-  result.used_points = 0;
-  for (size_t j = 0; j < images.size(); ++j) {
-    StationRefinement& s = result.stations[with_points[j]];
-    s.used = used[j];
-    if (all_in_front(lin[j])) {
-      s.rms_px = std::sqrt(lin[j].residuals.squaredNorm() / images[j].pixels.size());
-    }
-    if (!used[j]) continue;
+  for (size_t j = 0; j < r.images.size(); ++j) {
+    StationRefinement& s = result.stations[r.with_points[j]];
+    s.used = r.used[j];
+    s.reason = reasons[j];
+    if (AllInFront(lin[j])) s.rms_px = std::sqrt(lin[j].residuals.squaredNorm() / r.images[j].pixels.size());
+    if (!r.used[j]) continue;
     ++result.used_stations;
-    result.used_points += static_cast<int>(images[j].pixels.size());
+    result.used_points += static_cast<int>(r.images[j].pixels.size());
     sum_squares += lin[j].residuals.squaredNorm();
   }
   result.rms_px = std::sqrt(sum_squares / result.used_points);
-  const int dof = 2 * result.used_points - num_parameters;
+  const int dof = std::max(1, 2 * result.used_points - r.num_parameters);
   result.pixel_sigma = std::sqrt(sum_squares / dof);
   result.robust_pixel_sigma = sigma;
-
-  if (options.compute_uncertainty) {
-    // H = J^T J over the used points, tangent parameters (w_X, v_X, w_Z,
-    // v_Z, free intrinsics, free distortion).
-    const Eigen::MatrixXd P_int =
-        blocks.intrinsics_free ? AmbientFromTangent(blocks.intrinsics.get(), params.intrinsics, 4)
-                               : Eigen::MatrixXd(4, 0);
-    const Eigen::MatrixXd P_dist =
-        blocks.distortion_free
-            ? AmbientFromTangent(blocks.distortion.get(), params.distortion.data(), nd)
-            : Eigen::MatrixXd(nd, 0);
-    const int p = num_parameters;
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, p);
-    for (size_t j = 0; j < images.size(); ++j) {
-      if (!used[j]) continue;
-      Eigen::MatrixXd J(lin[j].residuals.size(), p);
-      J.leftCols<12>() = lin[j].pose;
-      J.middleCols(12, P_int.cols()) = lin[j].intrinsics * P_int;
-      J.rightCols(P_dist.cols()) = lin[j].distortion * P_dist;
-      H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
-    }
-    H = H.selfadjointView<Eigen::Lower>();
-    const InformationInverse<Eigen::Dynamic> inverse = InvertInformation<Eigen::Dynamic>(H);
-    if (!inverse.singular) {
-      const Eigen::MatrixXd C = (sum_squares / dof) * inverse.covariance;
-      Uncertainty u;
-      u.covariance = C.topLeftCorner<12, 12>();
-      result.uncertainty = u;
-      if (p > 12) {
-        Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4 + nd, p - 12);
-        A.topLeftCorner(4, P_int.cols()) = P_int;
-        A.bottomRightCorner(nd, P_dist.cols()) = P_dist;
-        result.camera_covariance = A * C.bottomRightCorner(p - 12, p - 12) * A.transpose();
-      }
-    } else {
-      result.warnings.push_back(
-          "refine: no uncertainty: the images do not determine X, Z and the free intrinsics "
-          "(singular information matrix)");
-    }
+  if (result.converged) {
+    result.status = Status::kOk;
+    if (jacobians) Assess(r, lin, sum_squares / dof, result);
   }
-  result.status = Status::kOk;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
 
-namespace {
-
-// PredictPixels without the checks.
-std::vector<Eigen::Vector2d> Predict(CameraSetup setup, const std::vector<Eigen::Vector3d>& points,
-                                     const CameraModel& camera, const Rigid3& X, const Rigid3& Z,
-                                     const Rigid3& base_from_flange, const std::vector<int>& ids) {
+std::vector<Eigen::Vector2d> PredictCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& points,
+                                         const CameraModel& camera, const Rigid3& X, const Rigid3& Z,
+                                         const Rigid3& base_from_flange, const std::vector<int>& ids) {
   std::vector<Eigen::Vector3d> selected;
   selected.reserve(ids.size());
   for (int id : ids) selected.push_back(points[id]);
   return ProjectPoints(camera, CameraFromTarget(setup, X, Z, base_from_flange), selected);
 }
 
-}  // namespace
-
-StatusOr<std::vector<Eigen::Vector2d>> PredictPixels(CameraSetup setup, const Target& target,
-                                                     const CameraModel& camera, const Rigid3& X,
-                                                     const Rigid3& Z,
-                                                     const Rigid3& base_from_flange,
-                                                     const std::vector<int>& ids) {
-  std::string error;
-  if (!target.IsValid(&error) || !camera.IsValid(&error)) {
-    return Check::Fail(Status::kInvalidInput, error);
-  }
-  Check check = CheckRigid(X, "X");
-  if (check.ok()) check = CheckRigid(Z, "Z");
-  if (check.ok()) check = CheckRigid(base_from_flange, "base_from_flange");
-  if (!check.ok()) return check;
-  const int n = target.NumPoints();
-  for (int id : ids) {
-    if (id < 0 || id >= n) {
-      return Check::Fail(Status::kInvalidInput, "predict: id " + std::to_string(id) +
-                                                    " is outside the target (" +
-                                                    std::to_string(n) + " points)");
+double RobustImageCost(CameraSetup setup, const std::vector<Eigen::Vector3d>& points,
+                       const CameraModel& camera, const std::vector<StationObservation>& stations,
+                       const Rigid3& X, const Rigid3& Z, double scale_px) {
+  const double s2 = scale_px * scale_px;
+  double cost = 0.0;
+  for (const StationObservation& station : stations) {
+    const TargetObservation& o = station.observation;
+    if (o.size() == 0) continue;
+    const Rigid3 camera_from_target = CameraFromTarget(setup, X, Z, station.base_from_flange);
+    const std::vector<Eigen::Vector2d> predicted =
+        PredictCore(setup, points, camera, X, Z, station.base_from_flange, o.ids);
+    for (size_t k = 0; k < o.size(); ++k) {
+      const bool front = (camera_from_target * points[o.ids[k]]).z() > 0.0 && predicted[k].allFinite();
+      const double e2 = front ? (predicted[k] - o.pixels[k]).squaredNorm() : 1e4 * s2;
+      cost += s2 * std::log1p(std::min(e2, 1e4 * s2) / s2);
     }
   }
-  return Predict(setup, target.Points(), camera, X, Z, base_from_flange, ids);
+  return cost;
 }
 
-CrossValidationResult CrossValidate(CameraSetup setup, const Target& target,
-                                    const std::vector<StationObservation>& stations,
-                                    const FitFunction& fit,
-                                    const CrossValidationOptions& options) {
+std::vector<std::vector<int>> DealFolds(const std::vector<int>& with_points, int folds, uint64_t seed) {
+  // Fisher-Yates with the platform-independent Rng, then dealt round-robin.
+  std::vector<int> order = with_points;
+  Rng rng(seed);
+  for (size_t i = order.size(); i > 1; --i) {
+    const size_t j = std::min(i - 1, static_cast<size_t>(rng.Uniform() * static_cast<double>(i)));
+    std::swap(order[i - 1], order[j]);
+  }
+  std::vector<std::vector<int>> out(folds);
+  for (size_t p = 0; p < order.size(); ++p) out[p % folds].push_back(order[p]);
+  for (std::vector<int>& f : out) std::sort(f.begin(), f.end());
+  return out;
+}
+
+CrossValidationResult CrossValidateCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& points,
+                                        const std::vector<StationObservation>& stations,
+                                        const FitFunction& fit, const CrossValidationOptions& options) {
   CrossValidationResult result;
-  std::string error;
-  if (!options.IsValid(&error)) {
-    result.status = Status::kInvalidOptions;
-    result.message = error;
-    return result;
-  }
-  const Check check = CheckStations(target, stations);
-  if (!check.ok()) {
-    result.status = check.status;
-    result.message = check.message;
-    return result;
-  }
-  if (!fit) {
-    result.message = "cross-validation: no fit function";
-    return result;
-  }
   std::vector<int> with_points;
   for (size_t i = 0; i < stations.size(); ++i) {
     if (stations[i].observation.size() > 0) with_points.push_back(static_cast<int>(i));
   }
   if (static_cast<int>(with_points.size()) < options.folds) {
-    result.status = Status::kTooFewPairs;
-    result.message = "cross-validation: " + std::to_string(with_points.size()) +
-                     " stations with detected points for " + std::to_string(options.folds) +
-                     " folds";
-    return result;
-  }
-
-  // Fisher-Yates with the platform-independent Rng, then dealt round-robin.
-  std::vector<int> order = with_points;
-  Rng rng(options.seed);
-  for (size_t i = order.size(); i > 1; --i) {
-    const size_t j = std::min(i - 1, static_cast<size_t>(rng.Uniform() * static_cast<double>(i)));
-    std::swap(order[i - 1], order[j]);
+    return Failure(Status::kTooFewPairs, "cross-validation: " + std::to_string(with_points.size()) +
+                                             " stations with detected points for " +
+                                             std::to_string(options.folds) + " folds");
   }
   const int K = options.folds;
+  const std::vector<std::vector<int>> dealt = DealFolds(with_points, K, options.seed);
   result.folds.resize(K);
-  for (size_t p = 0; p < order.size(); ++p) result.folds[p % K].held_out.push_back(order[p]);
-
-  const std::vector<Eigen::Vector3d> points = target.Points();
   result.station_rms_px.assign(stations.size(), kNaN);
   double total = 0.0;
   result.status = Status::kOk;
   for (int f = 0; f < K; ++f) {
     CrossValidationFold& fold = result.folds[f];
-    std::sort(fold.held_out.begin(), fold.held_out.end());
+    fold.held_out = dealt[f];
     std::vector<int> training;
     for (int i : with_points) {
       if (!std::binary_search(fold.held_out.begin(), fold.held_out.end(), i)) training.push_back(i);
@@ -577,8 +767,8 @@ CrossValidationResult CrossValidate(CameraSetup setup, const Target& target,
     for (int i : fold.held_out) {
       const TargetObservation& o = stations[i].observation;
       const std::vector<Eigen::Vector2d> predicted =
-          Predict(setup, points, fitted.value.camera, fitted.value.X, fitted.value.Z,
-                  stations[i].base_from_flange, o.ids);
+          PredictCore(setup, points, fitted.value.camera, fitted.value.X, fitted.value.Z,
+                      stations[i].base_from_flange, o.ids);
       double sum = 0.0;
       for (size_t k = 0; k < o.size(); ++k) sum += (predicted[k] - o.pixels[k]).squaredNorm();
       result.station_rms_px[i] = std::sqrt(sum / o.size());
@@ -591,6 +781,57 @@ CrossValidationResult CrossValidate(CameraSetup setup, const Target& target,
   }
   result.rms_px = result.num_points > 0 ? std::sqrt(total / result.num_points) : kNaN;
   return result;
+}
+
+}  // namespace internal
+
+RefineResult RefineOnImages(CameraSetup setup, const Target& target, const CameraModel& camera,
+                            const std::vector<StationObservation>& stations, const Rigid3& X0,
+                            const Rigid3& Z0, const RefineOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
+  if (!camera.IsValid(&error)) return Failure(Status::kInvalidInput, error);
+  Check check = CheckRigid(X0, "initial X");
+  if (check.ok()) check = CheckRigid(Z0, "initial Z");
+  if (check.ok()) check = CheckStations(target, stations);
+  if (!check.ok()) return check;
+  return internal::RefineCore(setup, target.Points(), camera, stations, X0, Z0, options);
+}
+
+StatusOr<std::vector<Eigen::Vector2d>> PredictPixels(CameraSetup setup, const Target& target,
+                                                     const CameraModel& camera, const Rigid3& X,
+                                                     const Rigid3& Z,
+                                                     const Rigid3& base_from_flange,
+                                                     const std::vector<int>& ids) {
+  std::string error;
+  if (!target.IsValid(&error) || !camera.IsValid(&error)) {
+    return Check::Fail(Status::kInvalidInput, error);
+  }
+  Check check = CheckRigid(X, "X");
+  if (check.ok()) check = CheckRigid(Z, "Z");
+  if (check.ok()) check = CheckRigid(base_from_flange, "base_from_flange");
+  if (!check.ok()) return check;
+  const int n = target.NumPoints();
+  for (int id : ids) {
+    if (id < 0 || id >= n) {
+      return Check::Fail(Status::kInvalidInput, "predict: id " + std::to_string(id) +
+                                                    " is outside the target (" +
+                                                    std::to_string(n) + " points)");
+    }
+  }
+  return internal::PredictCore(setup, target.Points(), camera, X, Z, base_from_flange, ids);
+}
+
+CrossValidationResult CrossValidate(CameraSetup setup, const Target& target,
+                                    const std::vector<StationObservation>& stations,
+                                    const FitFunction& fit,
+                                    const CrossValidationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return Failure(Status::kInvalidOptions, error);
+  const Check check = CheckStations(target, stations);
+  if (!check.ok()) return check;
+  if (!fit) return Failure(Status::kInvalidInput, "cross-validation: no fit function");
+  return internal::CrossValidateCore(setup, target.Points(), stations, fit, options);
 }
 
 }  // namespace axzb

@@ -38,17 +38,38 @@
 // down-weighted). A start far from the solution inflates sigma^ and so makes
 // the first round nearly least squares; the next rounds use the estimate's.
 //
-// Outlier stations: after a round, a used station with m_i points whose
+// Outlier stations: after a round, a station with m_i points whose
 // reprojection RMS e_i = sqrt(sum_k |u^_ik - u_ik|^2 / m_i) exceeds
 //     max(outlier_median_factor * median_j e_j,
 //         sigma^ sqrt(chi2_{2 m_i}(1 - outlier_probability) / m_i))
-// (chi-square quantile by Wilson-Hilferty) is marked unused with a reason,
-// and the problem is solved again without it, for at most max_rounds rounds
-// (none is rejected in the last one). The first term tolerates model errors
-// that raise every image's error alike (robot inaccuracy), the second the
-// spread of an image of few points. Rejection never leaves fewer than
-// max(3, half of the used) stations: then nothing is rejected, with a
-// warning.
+// (median over the used stations; chi-square quantile by Wilson-Hilferty),
+// or that the estimate puts (partly) behind the camera, is left out of the
+// next round with a reason; every station is judged again after every
+// round, so a station left out under an early estimate (or by the start:
+// one the start puts behind the camera cannot enter the first round) comes
+// back when the estimate explains it. At most max_rounds rounds (nothing
+// changes after the last). The first term tolerates model errors that raise
+// every image's error alike (robot inaccuracy), the second the spread of an
+// image of few points. Stations are never left out so that fewer than
+// max(3, half of those with points) remain, nor so that the rest would not
+// determine X and Z when all of them do (MotionReason of their flange
+// rotations, model/observability.h): then all are kept, with a warning.
+//
+// Convergence: a round has converged when Ceres reports convergence
+// (relative cost change below 1e-10 or step below 1e-10 relative, with
+// Jacobi scaling of the parameters) within max_iterations; a round that has
+// not is an error (kNoConvergence), never a result.
+//
+// Observability: the information matrix F = J^T J / sigma^2 (J below) of
+// (w_X, v_X, w_Z, v_Z, free intrinsics) says which directions the used
+// stations determine (AssessObservability, model/observability.h: singular,
+// or a marginal standard deviation beyond `observability` relative to the
+// scene's size, CharacteristicLength of the pairs (A_i, B_i) predicted by
+// the estimate). An undetermined direction of X or Z makes the result an
+// error (kDegenerate) whose message names it in the shared wording, with the
+// reason read from the stations' flange rotations ("the translation of X
+// along the optical axis is not determined (...): the stations have only 2
+// distinct flange orientations ...").
 //
 // Uncertainty: with J the Jacobian of the residuals of the used points at
 // the estimate with respect to the tangent parameters (w_X, v_X, w_Z, v_Z,
@@ -58,11 +79,36 @@
 // C = sigma^2 (J^T J)^-1. The X, Z block of C (the marginal covariance of X
 // and Z with the intrinsics estimated too) is `uncertainty`, ordered
 // (w_X, v_X, w_Z, v_Z), rotations in radians, as `ml`'s (CONTRACT.md).
+// When only free intrinsics are undetermined (J^T J singular outside X and
+// Z), the X, Z block is the inverse of the Schur complement with the
+// pseudo-inverse of the intrinsics' block, and the camera has no
+// covariance (a warning says so).
+//
+// A held camera that cv::calibrateCamera estimated from the same images
+// (camera_from_these_images) is not exact: its error moves the estimate.
+// With theta the free parameters, h the held camera parameters that
+// calibrateCamera estimated (those RefineOptions frees with both camera
+// flags set), k all of those, A = J_theta^T J_theta, H_th = J_theta^T J_h,
+// per image the projection P_i = I - J_p (J_p^T J_p)^-1 J_p^T off its own
+// camera pose (J_p: d r / d camera_from_target, 6 columns, which
+// calibrateCamera fits per view), B = sum_i J_k^T P_i J_k (calibrateCamera's
+// information of k, its per-view poses eliminated), M = sum_i J_theta^T P_i
+// J_k, and E_h the rows of h in k, to first order
+//     delta theta = -A^-1 (J_theta^T n + H_th delta h),
+//     delta h = E_h B^-1 sum_i J_k^T P_i n_i,
+// so that
+//     C = sigma^2 A^-1 [A + H_th E_h B^-1 E_h^T H_th^T
+//                       + M B^-1 E_h^T H_th^T + H_th E_h B^-1 M^T] A^-1.
+// (X and Z move every view's camera pose rigidly, so P_i J_xz = 0: the
+// pose rows of M vanish, and with the whole camera held C adds only the
+// propagated term.) The observability test then reads the information
+// C^-1. First order, calibrateCamera taken to use the same stations and
+// the same pixel sigma.
 // First order; the robot poses are taken as exact, so with robot errors the
 // covariance is too small (cross-validation, below, measures what it misses).
 //
 // Units: pixels, and the target's length unit (the robot's) for
-// translations. Needs 3 stations with points or more, each in front of the
+// translations. Needs 3 stations with points or more in front of the
 // camera at the start.
 #ifndef AXZB_IMAGES_REFINE_H_
 #define AXZB_IMAGES_REFINE_H_
@@ -81,6 +127,7 @@
 #include "axzb/images/observation.h"
 #include "axzb/images/setup.h"
 #include "axzb/images/target.h"
+#include "axzb/model/observability.h"
 #include "axzb/model/uncertainty.h"
 
 namespace axzb {
@@ -125,10 +172,22 @@ struct RefineOptions {
   double outlier_probability = 1e-3;
   // Solve-and-reject rounds, at least 1.
   int max_rounds = 3;
-  // Levenberg-Marquardt iterations per round.
-  int max_iterations = 100;
+  // Levenberg-Marquardt iterations per round; a round that needs more has
+  // not converged (an error).
+  int max_iterations = 500;
 
   bool compute_uncertainty = true;
+  // The camera's intrinsics and distortion were estimated by
+  // cv::calibrateCamera from these stations' detections (intrinsics.h):
+  // the error of those the refinement holds is propagated into the
+  // uncertainty (header). False: a held camera is taken as exact.
+  bool camera_from_these_images = false;
+  // An undetermined direction of X or Z is an error (header).
+  bool check_observability = true;
+  ObservabilityLimits observability;
+  // What counts as distinct orientations and as enough rotation, for the
+  // outlier rule's guard and for the reason in the message.
+  MotionOptions motion;
 
   bool IsValid(std::string* error) const;
 };
@@ -158,7 +217,12 @@ struct RefineResult : Outcome {
   double loss_scale_px = 0.0;       // the final Huber threshold (0 without a loss)
   int iterations = 0;               // Ceres iterations, all rounds
   int rounds = 0;
+  bool converged = false;           // every round converged
   double seconds = 0.0;             // wall time of the call
+  // What the used stations determine (header); scene_length is the length
+  // the translation limits are relative to.
+  Observability observability;
+  double scene_length = 0.0;
   // Covariance of (w_X, v_X, w_Z, v_Z); absent when not asked for or the
   // data do not determine X and Z (then a warning says so).
   std::optional<Uncertainty> uncertainty;
@@ -173,7 +237,10 @@ struct RefineResult : Outcome {
 // Refines X0, Z0 (e.g. from a pose-level solve) and, per options, the
 // camera on the stations' detections. Stations without points are reported
 // unused ("not detected"). Bad input or options: a failed status with a
-// one-line message naming the station ("stations[4]: ...").
+// one-line message naming the station ("stations[4]: ..."). A refinement
+// that did not converge (kNoConvergence) or whose stations do not determine
+// X and Z (kDegenerate) is not ok either; its fields are filled for a
+// report, but it is not a calibration.
 RefineResult RefineOnImages(CameraSetup setup, const Target& target, const CameraModel& camera,
                             const std::vector<StationObservation>& stations, const Rigid3& X0,
                             const Rigid3& Z0, const RefineOptions& options = {});

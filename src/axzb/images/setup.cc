@@ -26,4 +26,13 @@ Rigid3 PoseA(CameraSetup setup, const Rigid3& camera_from_target) {
   return setup == CameraSetup::kEyeInHand ? camera_from_target.Inverse() : camera_from_target;
 }
 
+PoseFrames SetupFrames(CameraSetup setup) {
+  PoseFrames frames;
+  frames.x_from = "flange";
+  frames.z_from = "base";
+  frames.x_to = setup == CameraSetup::kEyeInHand ? "camera" : "target";
+  frames.z_to = setup == CameraSetup::kEyeInHand ? "target" : "camera";
+  return frames;
+}
+
 }  // namespace axzb

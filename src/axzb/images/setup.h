@@ -14,6 +14,7 @@
 #include <string>
 
 #include "axzb/core/rigid3.h"
+#include "axzb/model/observability.h"
 
 namespace axzb {
 
@@ -29,6 +30,11 @@ Rigid3 CameraFromTarget(CameraSetup setup, const Rigid3& X, const Rigid3& Z,
 
 // A_i of equation (1) from the camera's view of the target (PnP).
 Rigid3 PoseA(CameraSetup setup, const Rigid3& camera_from_target);
+
+// The frames X and Z map between, for messages (model/observability.h):
+// eye-in-hand X = camera_from_flange, Z = target_from_base; eye-to-hand
+// X = target_from_flange, Z = camera_from_base.
+PoseFrames SetupFrames(CameraSetup setup);
 
 }  // namespace axzb
 
