@@ -20,6 +20,16 @@
 //     2-fold held-out RMS over 5 seeds of the folds: the pipeline with the
 //     intrinsics held, the pipeline refining them, the pose-level start,
 //     OpenCV's pipeline with the given intrinsics.
+//  5. What to refine (--intrinsics auto): on rendered sets (20 stations,
+//     camera calibrated from the images, both setups) whose robot has no,
+//     typical or large kinematic errors (images/synthetic.h SyntheticRobot,
+//     simulation/robot_errors.h), and on the shared set (camera given), the
+//     5-fold (shared set: 4-fold, seeds 1-5) held-out RMS of the three fixed
+//     choices, of auto, and of OpenCV's pipeline on the same detections and
+//     folds; per set the ratio of auto to the best fixed choice, and the
+//     time of one calibration with auto (no hold-out).
+//
+//   --section N runs only section N.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,6 +43,7 @@
 
 #include "axzb/app/image_dataset_io.h"
 #include "axzb/calibration/calibrate.h"
+#include "axzb/images/detect.h"
 #include "axzb/images/pipeline.h"
 #include "axzb/images/pnp.h"
 #include "axzb/images/synthetic.h"
@@ -265,10 +276,158 @@ void Shared(const std::string& path) {
   }
 }
 
+// Detections of rendered images, once per set: the pipeline's inputs.
+struct DetectedSet {
+  SyntheticImages truth;
+  ImageDataset dataset;
+  std::vector<Detection> detections;
+};
+
+DetectedSet DetectRendered(const SyntheticImagesOptions& o, uint64_t seed, bool with_camera) {
+  DetectedSet d;
+  d.truth = MakeSyntheticImages(o);
+  const std::vector<cv::Mat> images = RenderSyntheticImages(d.truth, Realistic(seed)).value;
+  d.dataset = SyntheticDataset(d.truth, with_camera);
+  d.detections = DetectTargets(images, d.dataset.target);
+  return d;
+}
+
+// The held-out RMS of the pipeline with `refinement` (5 choices: the three
+// fixed, auto, and NaN on failure).
+double HeldOut(const ImageDataset& dataset, const std::vector<Detection>& detections, int width, int height,
+               CameraRefinement refinement, int folds, uint64_t seed, ImageCalibrationResult* out = nullptr) {
+  ImagePipelineOptions o;
+  o.given_camera = refinement;
+  o.calibrated_camera = refinement;
+  o.holdout_folds = folds;
+  o.holdout_seed = seed;
+  const ImageCalibrationResult r = CalibrateDetections(dataset, detections, width, height, o);
+  if (out) *out = r;
+  return r.ok() && r.holdout && r.holdout->ok() ? r.holdout->rms_px : NAN;
+}
+
+// OpenCV's pipeline held out on the pipeline's detections and folds.
+double OpenCvHeldOut(const ImageDataset& dataset, const ImageCalibrationResult& r, int folds, uint64_t seed) {
+  const std::vector<StationObservation> stations = Stations(dataset, r);
+  CrossValidationOptions cv;
+  cv.folds = folds;
+  cv.seed = seed;
+  std::optional<CameraModel> camera = dataset.camera;
+  if (camera) {
+    camera->width = r.camera.width;
+    camera->height = r.camera.height;
+  }
+  const CrossValidationResult opencv = CrossValidate(
+      dataset.setup, dataset.target, stations, OpenCvFit(dataset, stations, camera, r.camera.width, r.camera.height),
+      cv);
+  return opencv.ok() ? opencv.rms_px : NAN;
+}
+
+void WhatToRefine(int trials, const std::string& shared) {
+  const CameraRefinement choices[4] = {CameraRefinement::kRefine, CameraRefinement::kRefineIntrinsics,
+                                       CameraRefinement::kHold, CameraRefinement::kAuto};
+  std::printf("\n5. What to refine: held-out RMS (px, median over sets), auto / best fixed choice per set, "
+              "auto's choices, OpenCV's pipeline\n");
+  std::printf("   %-12s %-8s %8s %8s %8s %8s %8s  %-22s %-16s %s\n", "setup", "robot", "refine", "r-intr", "hold",
+              "auto", "OpenCV", "auto/best: median max", "chosen (r/ri/h)", "auto s");
+  struct Level {
+    const char* name;
+    double scale;  // of the default robot errors; < 0: no robot model
+  };
+  const Level levels[3] = {{"exact", -1.0}, {"typical", 1.0}, {"large", 3.0}};
+  int over = 0, sets = 0;
+  for (CameraSetup setup : {CameraSetup::kEyeInHand, CameraSetup::kEyeToHand}) {
+    for (const Level& level : levels) {
+      std::vector<double> held[5], ratio, seconds;
+      int chosen[3] = {0, 0, 0};
+      for (int t = 0; t < trials; ++t) {
+        SyntheticImagesOptions o;
+        o.setup = setup;
+        o.stations = 20;
+        o.seed = 300 + t;
+        o.noise_seed = 300 + t;
+        o.target = Chessboard();
+        if (level.scale > 0.0) {
+          SyntheticRobot robot;
+          RobotErrorOptions& e = robot.errors;
+          e.joint_offset_sigma_deg *= level.scale;
+          e.twist_sigma_deg *= level.scale;
+          e.link_sigma *= level.scale;
+          e.pose_rotation_sigma_deg *= level.scale;
+          e.pose_translation_sigma *= level.scale;
+          e.seed = 300 + t;
+          o.robot = robot;
+        }
+        const DetectedSet d = DetectRendered(o, 300 + t, false);
+        double h[5];
+        ImageCalibrationResult auto_result;
+        for (int c = 0; c < 4; ++c) {
+          h[c] = HeldOut(d.dataset, d.detections, d.truth.camera.width, d.truth.camera.height, choices[c], 5,
+                         t + 1, c == 3 ? &auto_result : nullptr);
+        }
+        h[4] = auto_result.ok() ? OpenCvHeldOut(d.dataset, auto_result, 5, t + 1) : NAN;
+        for (int c = 0; c < 5; ++c) {
+          if (std::isfinite(h[c])) held[c].push_back(h[c]);
+        }
+        const double best = std::min({h[0], h[1], h[2]});
+        if (std::isfinite(h[3]) && std::isfinite(best)) {
+          ratio.push_back(h[3] / best);
+          ++sets;
+          over += h[3] / best > 1.02;
+        }
+        const auto start = std::chrono::steady_clock::now();
+        ImagePipelineOptions timing;
+        const ImageCalibrationResult r =
+            CalibrateDetections(d.dataset, d.detections, d.truth.camera.width, d.truth.camera.height, timing);
+        seconds.push_back(Seconds(start));
+        if (r.ok()) chosen[static_cast<int>(r.camera_refinement) - 1]++;
+      }
+      std::printf("   %-12s %-8s %8.3f %8.3f %8.3f %8.3f %8.3f  %8.3f %8.3f      %2d/%2d/%2d %12.2f\n",
+                  SetupToString(setup), level.name, Median(held[0]), Median(held[1]), Median(held[2]),
+                  Median(held[3]), Median(held[4]), Median(ratio),
+                  ratio.empty() ? NAN : *std::max_element(ratio.begin(), ratio.end()), chosen[0], chosen[1],
+                  chosen[2], Median(seconds));
+    }
+  }
+  // The shared set, camera given.
+  const StatusOr<ImageDataset> dataset = ReadImageDataset(shared);
+  if (!dataset.ok()) {
+    std::printf("   shared set skipped: %s\n", dataset.check.message.c_str());
+  } else {
+    const StatusOr<std::vector<cv::Mat>> images = LoadImages(dataset.value);
+    if (images.ok()) {
+      const int width = images.value[0].cols, height = images.value[0].rows;
+      DetectionOptions detection;
+      detection.camera = *dataset.value.camera;
+      detection.camera->width = width;
+      detection.camera->height = height;
+      detection.homography_threshold_px = 0.0;
+      const std::vector<Detection> detections = DetectTargets(images.value, dataset.value.target, detection);
+      for (uint64_t seed = 1; seed <= 5; ++seed) {
+        double h[5];
+        ImageCalibrationResult auto_result;
+        for (int c = 0; c < 4; ++c) {
+          h[c] = HeldOut(dataset.value, detections, width, height, choices[c], 4, seed,
+                         c == 3 ? &auto_result : nullptr);
+        }
+        h[4] = auto_result.ok() ? OpenCvHeldOut(dataset.value, auto_result, 4, seed) : NAN;
+        const double best = std::min({h[0], h[1], h[2]});
+        ++sets;
+        over += !(h[3] / best <= 1.02);
+        std::printf("   %-12s %-8s %8.3f %8.3f %8.3f %8.3f %8.3f  %8.3f (folds' seed %d, auto chose %s)\n",
+                    "shared set", "real", h[0], h[1], h[2], h[3], h[4], h[3] / best, static_cast<int>(seed),
+                    auto_result.ok() ? CameraRefinementToString(auto_result.camera_refinement) : "-");
+      }
+    }
+  }
+  std::printf("   sets where auto is more than 2%% above the best fixed choice: %d of %d\n", over, sets);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int trials = 10;
+  int section = 0;
   std::string data = AXZB_SHARED_DATA_DIR "/charuco_eye_to_hand/cal_data.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -276,14 +435,17 @@ int main(int argc, char** argv) {
       trials = std::atoi(argv[++i]);
     } else if (arg == "--data" && i + 1 < argc) {
       data = argv[++i];
+    } else if (arg == "--section" && i + 1 < argc) {
+      section = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--trials T] [--data CAL_DATA_YAML]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--trials T] [--data CAL_DATA_YAML] [--section N]\n", argv[0]);
       return 1;
     }
   }
-  Speed();
-  RenderedSets(trials);
-  Consistency(trials);
-  Shared(data);
+  if (section == 0 || section == 1) Speed();
+  if (section == 0 || section == 2) RenderedSets(trials);
+  if (section == 0 || section == 3) Consistency(trials);
+  if (section == 0 || section == 4) Shared(data);
+  if (section == 0 || section == 5) WhatToRefine(trials, data);
   return 0;
 }

@@ -52,6 +52,10 @@ bool ImagePipelineOptions::IsValid(std::string* error) const {
     *error = "images: selection_folds must be at least 2";
     return false;
   }
+  if (!(selection_margin >= 0.0 && selection_margin < 1.0)) {
+    *error = "images: selection_margin must be in [0, 1)";
+    return false;
+  }
   if (refined_starts < 1) {
     *error = "images: refined_starts must be at least 1";
     return false;
@@ -609,7 +613,7 @@ CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p
     if (common > 0) cand.holdout_rms_px = std::sqrt(total[c] / std::max(points[c], 1));
   }
   // The lowest held-out RMS; a candidate that refines less (later in
-  // kCandidates) wins a tie within 0.5 %.
+  // kCandidates) wins when within selection_margin of it.
   int best = -1;
   for (int c = 0; c < 3 && common > 0; ++c) {
     if (!choice.candidates[c].ok) continue;
@@ -617,7 +621,7 @@ CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p
   }
   for (int c = best + 1; best >= 0 && c < 3; ++c) {
     if (choice.candidates[c].ok &&
-        choice.candidates[c].holdout_rms_px <= 1.005 * choice.candidates[best].holdout_rms_px) {
+        choice.candidates[c].holdout_rms_px <= (1.0 + ctx.options.selection_margin) * choice.candidates[best].holdout_rms_px) {
       best = c;
     }
   }

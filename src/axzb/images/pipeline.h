@@ -49,8 +49,10 @@
 // fold cross-validation (the folds dealt as CrossValidate deals them, seed
 // holdout_seed) of the three, each fold's camera calibrated from its own
 // training stations and the three refinements started from the hold fit on
-// all of them; the lowest held-out RMS wins, ties (within 0.5 %) to the one
-// that refines less. With fewer than 4 stations to fold, or when no fold
+// all of them; the lowest held-out RMS wins, but one that refines less wins
+// when within `selection_margin` (2 %) of it: the difference is then within
+// the noise of a cross-validation on a few stations, and fewer free
+// parameters extrapolate more safely. With fewer than 4 stations to fold, or when no fold
 // fits all three, the choice falls back to refining the intrinsics and
 // distortion, and says so.
 #ifndef AXZB_IMAGES_PIPELINE_H_
@@ -112,8 +114,11 @@ struct ImagePipelineOptions {
   // held.
   CameraRefinement calibrated_camera = CameraRefinement::kAuto;
   CameraRefinement given_camera = CameraRefinement::kHold;
-  // kAuto's cross-validation folds (>= 2).
+  // kAuto's cross-validation folds (>= 2), and the margin within which a
+  // candidate that refines less wins over the lowest held-out RMS (a
+  // fraction of it).
   int selection_folds = 5;
+  double selection_margin = 0.02;
   // The refinement's loss, outlier rule, iterations and observability
   // limits (its intrinsics flags are set from the choice above).
   RefineOptions refine;
