@@ -415,6 +415,56 @@ TEST(Cli, CalibrateImagesEndToEnd) {
   }
 }
 
+// Without a camera in the manifest the data choose what to refine
+// (--intrinsics auto), the output and the report say what and why; the
+// explicit choices override; stations that do not determine X and Z are a
+// one-line error naming the undetermined part.
+TEST(Cli, CalibrateImagesChoosesWhatToRefineAndRefusesUndeterminedSets) {
+  const std::string dir = TmpDir() + "/images_auto";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(Axzb("simulate-images " + dir + " --stations 8 --seed 4 --no-camera", "simauto").status, 0);
+  const std::string manifest = dir + "/manifest.json";
+  const CliRun cal = Axzb("calibrate-images " + manifest + " --report " + dir + "/report", "calauto");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const json out = json::parse(cal.out);
+  EXPECT_EQ(out["intrinsics"]["chosen_by"], "cross-validation");
+  ASSERT_EQ(out["intrinsics"]["candidates"].size(), 3u);
+  for (const json& c : out["intrinsics"]["candidates"]) EXPECT_TRUE(c["holdout_rms_px"].is_number()) << c.dump();
+  EXPECT_TRUE(out["starts"].is_array());
+  EXPECT_TRUE(out["pnp_median_rms_px"].is_number());
+  const std::string summary = Slurp(dir + "/report/summary.md");
+  EXPECT_NE(summary.find("chosen by the data"), std::string::npos);
+  EXPECT_NE(summary.find("PnP fits each image alone"), std::string::npos);
+  EXPECT_NE(summary.find(" deg and "), std::string::npos);
+
+  const CliRun held = Axzb("calibrate-images " + manifest + " --intrinsics hold", "calhold");
+  ASSERT_EQ(held.status, 0) << held.err;
+  EXPECT_EQ(json::parse(held.out)["intrinsics"]["refinement"], "hold");
+  EXPECT_EQ(json::parse(held.out)["intrinsics"]["chosen_by"], "option");
+  const CliRun bad = Axzb("calibrate-images " + manifest + " --intrinsics magic", "calmagic");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_NE(bad.err.find("unknown intrinsics choice 'magic'"), std::string::npos) << bad.err;
+  const CliRun both = Axzb("calibrate-images " + manifest + " --intrinsics hold --fix-camera", "calboth");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.err.find("--intrinsics hold and --fix-camera"), std::string::npos) << both.err;
+
+  // The robot only translated between the stations: one flange orientation.
+  json m = json::parse(Slurp(manifest));
+  for (json& station : m["stations"]) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) station["robot"][r][c] = m["stations"][0]["robot"][r][c];
+    }
+  }
+  WriteFile("images_auto/translations.json", m.dump());
+  const CliRun refused = Axzb("calibrate-images " + dir + "/translations.json", "caltrans");
+  EXPECT_NE(refused.status, 0);
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_NE(refused.err.find("the translation of X"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("is not determined"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("1 distinct flange orientation"), std::string::npos) << refused.err;
+}
+
 // Bad input per CONTRACT.md: a one-line error naming the file or station
 // and a non-zero exit; a target not found in one image is no error.
 TEST(Cli, CalibrateImagesBadInputNamesTheFileOrStation) {

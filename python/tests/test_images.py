@@ -10,7 +10,7 @@ import axzb
 
 
 def _no_timings(d):
-    return {k: v for k, v in d.items() if k != "timings"}
+    return {k: v for k, v in d.items() if k not in ("timings", "warnings")}
 
 
 def test_real_charuco_set_equals_the_cli(cli, shared_data):
@@ -25,6 +25,11 @@ def test_real_charuco_set_equals_the_cli(cli, shared_data):
     assert all(s["reprojection_rms_px"] < 5 for s in r.stations if s["used"])
     assert r.reprojection_rms_px < 4  # the set gives no distortion
     assert "eye-to-hand" in repr(r)
+    # The warning about the camera held fixed names the option as each
+    # interface writes it.
+    assert any("--refine-camera" in w for w in json.loads(out)["warnings"])
+    assert any("refine_camera=True" in w for w in r.warnings)
+    assert not any("--refine-camera" in w for w in r.warnings)
 
 
 @pytest.fixture(scope="module")
@@ -76,3 +81,34 @@ def test_image_errors(rendered, tmp_path):
         axzb.calibrate_images(dict(doc, target={"type": "hexagons"}), base_dir=str(rendered.parent))
     with pytest.raises(ValueError):
         axzb.calibrate_images()
+
+
+def test_the_data_choose_what_to_refine(rendered):
+    doc = json.loads(rendered.read_text())
+    no_camera = {k: v for k, v in doc.items() if k != "camera"}
+    r = axzb.calibrate_images(no_camera, base_dir=str(rendered.parent))
+    choice = r.intrinsics
+    assert choice["chosen_by"] == "cross-validation"
+    assert choice["refinement"] == r.camera_refinement
+    assert r.camera_refinement in ("refine", "refine-intrinsics", "hold")
+    assert [c["refinement"] for c in choice["candidates"]] == ["refine", "refine-intrinsics", "hold"]
+    assert all(c["ok"] and c["holdout_rms_px"] > 0 for c in choice["candidates"])
+    assert r.camera_refinement in choice["reason"]
+    assert r.to_dict()["intrinsics"] == choice
+    held = axzb.calibrate_images(no_camera, base_dir=str(rendered.parent), intrinsics="hold")
+    assert held.camera_refinement == "hold" and held.intrinsics["chosen_by"] == "option"
+    with pytest.raises(ValueError, match="unknown intrinsics choice 'magic'"):
+        axzb.calibrate_images(rendered, intrinsics="magic")
+    with pytest.raises(ValueError, match='intrinsics="refine" and refine_camera=True'):
+        axzb.calibrate_images(rendered, intrinsics="refine", refine_camera=True)
+
+
+def test_stations_that_do_not_determine_x_and_z_are_an_error(rendered):
+    # The robot only translated: one flange orientation for every station.
+    doc = json.loads(rendered.read_text())
+    images = [cv2.imread(str(rendered.parent / s["image"]), cv2.IMREAD_ANYCOLOR) for s in doc["stations"]]
+    robot = np.array([s["robot"] for s in doc["stations"]])
+    robot[:, :3, :3] = robot[0, :3, :3]
+    with pytest.raises(ValueError, match="the translation of X .* is not determined.*1 distinct flange orientation"):
+        axzb.calibrate_images(images=images, robot=robot, target=doc["target"], setup=doc["setup"],
+                              camera=doc.get("camera"))

@@ -88,14 +88,18 @@ cv::Mat StationPicture(const cv::Mat& image, const TargetObservation& obs,
   cv::Mat out = Colour(image);
   const double scale = std::max(0.4, out.cols / 1600.0);
   const int size = std::max(3, static_cast<int>(std::lround(4 * scale)));
-  for (size_t k = 0; k < obs.size(); ++k) {
+  // The residuals and reprojections first, the detected points on top, so
+  // that no reprojection hides a detection.
+  for (size_t k = 0; k < obs.size() && k < predicted.size(); ++k) {
+    if (!predicted[k].allFinite()) continue;
     const cv::Point2d u(obs.pixels[k].x(), obs.pixels[k].y());
-    cv::drawMarker(out, u, kGreen, cv::MARKER_CROSS, 2 * size, 1, cv::LINE_AA);
-    if (k < predicted.size() && predicted[k].allFinite()) {
-      const cv::Point2d p(predicted[k].x(), predicted[k].y());
-      cv::circle(out, p, size, kRed, 1, cv::LINE_AA);
-      cv::line(out, u, u + magnification * (p - u), kYellow, 1, cv::LINE_AA);
-    }
+    const cv::Point2d p(predicted[k].x(), predicted[k].y());
+    cv::line(out, u, u + magnification * (p - u), kYellow, 1, cv::LINE_AA);
+    cv::circle(out, p, size + 2, kRed, 1, cv::LINE_AA);
+  }
+  for (size_t k = 0; k < obs.size(); ++k) {
+    cv::drawMarker(out, cv::Point2d(obs.pixels[k].x(), obs.pixels[k].y()), kGreen, cv::MARKER_CROSS, 2 * size, 1,
+                   cv::LINE_AA);
   }
   std::string verdict = s.used ? "used" : s.detected ? "left out" : "not detected";
   if (std::isfinite(s.reprojection_rms_px)) verdict += Format(", RMS %.2f px", s.reprojection_rms_px);
@@ -145,8 +149,15 @@ cv::Mat ErrorChart(const ImageCalibrationResult& r) {
                     cv::FILLED);
     }
     if (!s.detected) cv::putText(chart, "x", {x + bar / 4, y_of(0) - 3}, cv::FONT_HERSHEY_SIMPLEX, 0.4, kRed);
-    if (n <= 40 || i % 5 == 0) {
-      cv::putText(chart, std::to_string(i), {x, y_of(0) + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.35, kBlack);
+    const int step = n <= 40 ? 1 : 5;
+    if (i % step == 0) {
+      // Centred under its bar.
+      const std::string label = std::to_string(i);
+      int baseline = 0;
+      const cv::Size text = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.35, 1, &baseline);
+      cv::line(chart, {x + bar / 2, y_of(0)}, {x + bar / 2, y_of(0) + 3}, kBlack);
+      cv::putText(chart, label, {x + bar / 2 - text.width / 2, y_of(0) + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                  kBlack);
     }
   }
   cv::putText(chart, "reprojection RMS per image, px (blue: used, grey: left out, orange: held out, x: not detected)",
@@ -155,13 +166,16 @@ cv::Mat ErrorChart(const ImageCalibrationResult& r) {
   return chart;
 }
 
-// Every used residual at its place on the image plane, magnified.
+// Every used residual at its place on the image plane, magnified, as an
+// arrow from the detection towards the reprojection, with a scale bar.
 cv::Mat ResidualField(const ImageDataset& dataset, const ImageCalibrationResult& r,
                       double magnification) {
   const double scale = std::min(1.0, 1200.0 / std::max(r.camera.width, 1));
-  cv::Mat field(std::max(1, static_cast<int>(r.camera.height * scale)),
+  const int margin = 40;  // below the image plane: the scale bar
+  cv::Mat field(std::max(1, static_cast<int>(r.camera.height * scale)) + margin,
                 std::max(1, static_cast<int>(r.camera.width * scale)), CV_8UC3, kWhite);
-  cv::rectangle(field, cv::Rect(0, 0, field.cols, field.rows), kGrey, 1);
+  const int plane_height = field.rows - margin;
+  cv::rectangle(field, cv::Rect(0, 0, field.cols, plane_height), kGrey, 1);
   for (size_t i = 0; i < r.stations.size(); ++i) {
     if (!r.stations[i].used) continue;
     const TargetObservation& obs = r.observations[i];
@@ -172,11 +186,41 @@ cv::Mat ResidualField(const ImageDataset& dataset, const ImageCalibrationResult&
       const cv::Point2d d(scale * magnification * (predicted[k].x() - obs.pixels[k].x()),
                           scale * magnification * (predicted[k].y() - obs.pixels[k].y()));
       cv::circle(field, u, 1, kGrey, cv::FILLED);
-      cv::line(field, u, u + d, kBlue, 1, cv::LINE_AA);
+      const double length = std::hypot(d.x, d.y);
+      if (length >= 4.0) {
+        cv::arrowedLine(field, u, u + d, kBlue, 1, cv::LINE_AA, 0, std::min(0.3, 6.0 / length));
+      } else {
+        cv::line(field, u, u + d, kBlue, 1, cv::LINE_AA);
+      }
     }
   }
+  // A scale bar of a round number of pixels of residual, about twice the
+  // reprojection RMS (and at most a quarter of the picture).
+  double bar_px = 0.01;
+  for (double candidate : {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0}) {
+    if (candidate <= std::max(2.0 * r.reprojection_rms_px, 0.01) &&
+        candidate * magnification * scale <= 0.25 * field.cols) {
+      bar_px = candidate;
+    }
+  }
+  const int bar = static_cast<int>(std::lround(bar_px * magnification * scale));
+  const int y = field.rows - margin / 2;
+  cv::arrowedLine(field, {10, y}, {10 + std::max(bar, 1), y}, kBlue, 2, cv::LINE_AA, 0,
+                  std::min(0.3, 8.0 / std::max(bar, 1)));
+  cv::putText(field, Format("%g px of residual", bar_px) + " (drawn x" + Format("%g", magnification) +
+                         "; arrows point from the detection to the reprojection)",
+              {20 + bar, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kBlack, 1, cv::LINE_AA);
   Label(field, "residuals x" + Format("%g", magnification) + " on the image plane", {10, 20}, 0.5, kWhite);
   return field;
+}
+
+// The length unit of the robot poses as far as the target's square says
+// (the manifest does not name it): mm for squares of 1 to 500, m for 0.001
+// to 0.5; empty otherwise.
+std::string LengthUnit(const Target& target) {
+  if (target.square >= 1.0 && target.square <= 500.0) return "mm";
+  if (target.square >= 0.001 && target.square <= 0.5) return "m";
+  return "";
 }
 
 std::string Matrix(const Rigid3& T) {
@@ -220,46 +264,112 @@ Check WriteImageReport(const std::string& dir, const ImageDataset& dataset,
                   ResidualField(dataset, r, options.magnification));
   if (!written.ok()) return written;
 
+  const std::string unit = LengthUnit(dataset.target);
+  const std::string unit_note =
+      "lengths in the robot poses' unit" +
+      (unit.empty() ? std::string()
+                    : ", " + unit + " judging by the target's square of " + Format("%g", dataset.target.square));
   std::string md = "# Image calibration report\n\n";
   md += "Setup: **" + std::string(SetupToString(r.setup)) + "**, target: " + dataset.target.Describe() + ".\n";
   md += std::to_string(r.used_stations) + " of " + std::to_string(r.stations.size()) + " images used, " +
         std::to_string(r.used_points) + " points; reprojection RMS **" +
         Format("%.3f", r.reprojection_rms_px) + " px** (pixel noise about " +
         Format("%.3f", r.pixel_sigma) + " px per axis).\n";
+  md += "\n## How good it is\n\n";
   if (r.holdout) {
-    md += "Held out (" + std::to_string(r.holdout->folds.size()) +
-          "-fold cross-validation, predicted from the robot poses alone): **" +
-          Format("%.3f", r.holdout->rms_px) + " px** RMS over " + std::to_string(r.holdout->num_points) +
-          " points. This is the number that says whether the calibration holds in the rest of "
-          "the workspace.\n";
+    md += "- Held out (" + std::to_string(r.holdout->folds.size()) +
+          "-fold cross-validation, each image predicted from its robot pose alone by a calibration "
+          "made without it): **" + Format("%.3f", r.holdout->rms_px) + " px** RMS over " +
+          std::to_string(r.holdout->num_points) +
+          " points. This is the number that says whether the calibration holds in the rest of the workspace.\n";
+  } else {
+    md += "- No held-out error: run with `--holdout 5` to measure how well the calibration predicts images it "
+          "was not made from.\n";
+  }
+  if (r.pnp_median_rms_px > 0.0) {
+    md += "- The floor: PnP fits each image alone to a median RMS of **" + Format("%.3f", r.pnp_median_rms_px) +
+          " px**; no calibration predicts an image better than its own detections allow. A held-out error "
+          "within about 1.5x of it is as good as these images allow; several times it means the robot poses "
+          "(or the camera model) are less accurate than the images.";
+    if (r.holdout && r.holdout->rms_px > 0.0) {
+      const double ratio = r.holdout->rms_px / r.pnp_median_rms_px;
+      md += " Here: **" + Format("%.1fx", ratio) + "** the floor" +
+            (ratio <= 1.5 ? " (as good as the images allow)." : ratio <= 4.0 ? " (the robot poses or the camera model limit it)." :
+                                                                  " (far above it: see the warnings).");
+    }
+    md += "\n";
   }
   md += "\n## X and Z\n\n";
   const char* x_name = r.setup == CameraSetup::kEyeInHand ? "camera_from_flange" : "target_from_flange";
   const char* z_name = r.setup == CameraSetup::kEyeInHand ? "target_from_base" : "camera_from_base";
   md += "X = " + std::string(x_name) + ":\n\n" + Matrix(r.X) + "\nZ = " + z_name + ":\n\n" + Matrix(r.Z);
+  const std::string u = unit.empty() ? "" : " " + unit;
   if (r.uncertainty) {
-    md += "\nExpected errors (1 sigma RMS): X " + Format("%.3g deg, %.3g", r.uncertainty->x_rotation_deg(),
-                                                          r.uncertainty->x_translation()) +
-          "; Z " + Format("%.3g deg, %.3g", r.uncertainty->z_rotation_deg(), r.uncertainty->z_translation()) +
-          " (length unit of the robot poses).\n";
+    md += "\nExpected errors (1 sigma, RMS over the three axes): X " +
+          Format("%.3g deg", r.uncertainty->x_rotation_deg()) + " and " +
+          Format("%.3g", r.uncertainty->x_translation()) + u + "; Z " +
+          Format("%.3g deg", r.uncertainty->z_rotation_deg()) + " and " +
+          Format("%.3g", r.uncertainty->z_translation()) + u + "; " + unit_note + ".\n";
+    const Eigen::Vector4d& w = r.observability.worst_sigma;
+    md += "Largest standard deviation along one direction: rotation of X " + Format("%.3g deg", w(0) * kDegPerRad) +
+          ", translation of X " + Format("%.3g", w(1)) + u + ", rotation of Z " +
+          Format("%.3g deg", w(2) * kDegPerRad) + ", translation of Z " + Format("%.3g", w(3)) + u +
+          ". First order, the robot poses taken as exact: with robot errors the true errors are larger (the "
+          "held-out error measures them).\n";
   }
-  md += "\nThe pose-level start (`ml` on the PnP poses) had residuals of " +
-        Format("%.3g deg / %.3g", r.start_rms_rotation_deg, r.start_rms_translation) + " RMS.\n";
+  md += "\n### Pose-level starts\n\n";
+  md += "Each start (a method on the pairs (A_i, B_i) of PnP and the robot poses) is scored by how well it "
+        "reprojects the detections; the best are refined on the images and the lowest image cost kept.\n\n";
+  md += "| method | pose residuals RMS | image RMS | refined | result |\n|---|---|---|---|---|\n";
+  for (const PoseStart& start : r.starts) {
+    if (!start.ok) {
+      md += "| " + start.method + " | failed: " + start.message + " | | | |\n";
+      continue;
+    }
+    md += "| " + start.method + " | " + Format("%.3g deg / %.3g", start.rms_rotation_deg, start.rms_translation) + u +
+          " | " + (std::isfinite(start.image_rms_px) ? Format("%.3g px", start.image_rms_px) : "behind the camera") +
+          " | " + (start.refined ? "yes" : "no") + " | " + (start.chosen ? "**chosen**" : "") + " |\n";
+  }
   md += "\n## Camera\n\n";
-  md += std::string(r.camera_calibrated ? "Calibrated from these images" : "Given") +
-        (r.camera_refined ? ", refined with X and Z" : ", held fixed") + ": fx " +
+  const char* refined_what = r.camera_refinement == CameraRefinement::kRefine ? ", intrinsics and distortion refined with X and Z"
+                             : r.camera_refinement == CameraRefinement::kRefineIntrinsics
+                                 ? ", intrinsics (fx, fy, cx, cy) refined with X and Z, distortion held"
+                                 : ", held fixed";
+  md += std::string(r.camera_calibrated ? "Calibrated from these images" : "Given") + refined_what + ": fx " +
         Format("%.2f, fy %.2f", r.camera.K(0, 0), r.camera.K(1, 1)) + ", cx " +
-        Format("%.2f, cy %.2f", r.camera.K(0, 2), r.camera.K(1, 2)) + ", dist [";
+        Format("%.2f, cy %.2f", r.camera.K(0, 2), r.camera.K(1, 2)) + " px, dist [";
   for (size_t k = 0; k < r.camera.dist.size(); ++k) md += (k ? ", " : "") + Format("%.5g", r.camera.dist[k]);
   md += "], " + std::to_string(r.camera.width) + " x " + std::to_string(r.camera.height) + ".\n";
+  if (r.camera_covariance.rows() >= 4) {
+    md += "Standard deviations: fx " + Format("%.3g", std::sqrt(r.camera_covariance(0, 0))) + ", fy " +
+          Format("%.3g", std::sqrt(r.camera_covariance(1, 1))) + ", cx " +
+          Format("%.3g", std::sqrt(r.camera_covariance(2, 2))) + ", cy " +
+          Format("%.3g", std::sqrt(r.camera_covariance(3, 3))) + " px.\n";
+  }
+  if (r.camera_choice) {
+    const CameraRefinementChoice& c = *r.camera_choice;
+    md += "\nWhat to refine was chosen by the data (`--intrinsics auto`): **" +
+          std::string(CameraRefinementToString(c.chosen)) + "**: " + c.reason + ".\n";
+    if (c.cross_validated) {
+      md += "\n| candidate | held-out RMS (" + std::to_string(c.folds) + "-fold, on the stations of the fit) |\n|---|---|\n";
+      for (const CameraRefinementCandidate& k : c.candidates) {
+        md += "| " + std::string(CameraRefinementToString(k.refinement)) + " | " +
+              (k.ok ? Format("%.3f px", k.holdout_rms_px) : "failed: " + k.message) +
+              (k.refinement == c.chosen ? " (chosen)" : "") + " |\n";
+      }
+      md += "\nRefining absorbs what the robot poses get wrong into the lens model; holding trusts "
+            "cv::calibrateCamera, which uses no robot pose. Give `--intrinsics refine`, `refine-intrinsics` or "
+            "`hold` to override.\n";
+    }
+  }
   md += "\n## Images\n\n![per-image errors](errors.png)\n\n![residuals over the image plane](residuals.png)\n\n";
   md += "| # | image | used | points | RMS px | held out px | note |\n|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < r.stations.size(); ++i) {
-    const ImageStationReport& s = r.stations[i];
-    md += "| " + std::to_string(i) + " | [" + s.image + "](" + pictures[i] + ") | " + (s.used ? "yes" : "no") +
-          " | " + std::to_string(s.num_points) + " | " +
-          (std::isfinite(s.reprojection_rms_px) ? Format("%.3f", s.reprojection_rms_px) : "-") + " | " +
-          (std::isfinite(s.holdout_rms_px) ? Format("%.3f", s.holdout_rms_px) : "-") + " | " + s.reason + " |\n";
+    const ImageStationReport& st = r.stations[i];
+    md += "| " + std::to_string(i) + " | [" + st.image + "](" + pictures[i] + ") | " + (st.used ? "yes" : "no") +
+          " | " + std::to_string(st.num_points) + " | " +
+          (std::isfinite(st.reprojection_rms_px) ? Format("%.3f", st.reprojection_rms_px) : "-") + " | " +
+          (std::isfinite(st.holdout_rms_px) ? Format("%.3f", st.holdout_rms_px) : "-") + " | " + st.reason + " |\n";
   }
   if (!r.warnings.empty()) {
     md += "\n## Warnings\n\n";

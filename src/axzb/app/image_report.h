@@ -1,19 +1,27 @@
-// The pictures of `calibrate-images --report DIR` (CONTRACT.md): what a
-// person looks at to judge an image calibration.
+// The pictures of `calibrate-images --report DIR`: what a person looks at
+// to judge an image calibration.
 //
 // Written into DIR (created if needed):
 //  - images/NNN_<name>.png: every image with its detected points (green
-//    crosses), their reprojections under the final X, Z and camera (red
-//    circles) and the residuals drawn `magnification` times longer (yellow),
-//    the station's verdict and RMS in the corner; stations not used are
-//    framed in red with their reason;
+//    crosses, drawn last so that nothing hides them), their reprojections
+//    under the final X, Z and camera (red circles around them) and the
+//    residuals drawn `magnification` times longer (yellow), the station's
+//    verdict and RMS in the corner; stations not used are framed in red
+//    with their reason;
 //  - errors.png: the reprojection RMS of every image (blue: used, grey: left
-//    out), with its held-out RMS (orange) after a cross-validation;
+//    out), with its held-out RMS (orange) after a cross-validation, each
+//    station's number centred under its bars;
 //  - residuals.png: every used residual at its place on the image plane,
-//    magnified, so that a pattern (a lens model that does not fit, a
-//    wrong principal point) shows as a field rather than noise;
-//  - summary.md: the setup, X and Z with their expected errors, the camera,
-//    the overall and per-image figures, the warnings, and the pictures.
+//    magnified, as an arrow from the detection to the reprojection, with a
+//    scale bar in pixels, so that a pattern (a lens model that does not
+//    fit, a wrong principal point) shows as a field rather than noise;
+//  - summary.md: the setup; how good the result is (the held-out error
+//    beside its floor, PnP's fit of each image alone); X and Z with their
+//    expected errors in degrees and the robot poses' length unit; the
+//    pose-level starts and which was refined; the camera, what was refined
+//    of it and, when the data chose (--intrinsics auto), why, with each
+//    candidate's cross-validated error; the per-image figures; the
+//    warnings; the pictures.
 #ifndef AXZB_APP_IMAGE_REPORT_H_
 #define AXZB_APP_IMAGE_REPORT_H_
 

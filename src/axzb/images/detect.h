@@ -13,11 +13,10 @@
 //    the nearest marker corner over sqrt(2) (in [1, 10] px), so the window
 //    stays in the marker-free square around the corner (where that square
 //    spans only a few pixels, in oblique or distant views, so does the
-//    window, and the corner is less accurate). The second refinement
-//    matters: OpenCV 4.6's interpolateCornersCharuco refines with
-//    cornerSubPix at 0.1 px steps and returns the corners offset by
-//    (+0.5, +0.5) px from OpenCV's own pixel convention. Partial views: any
-//    subset of the corners, by id.
+//    window, and the corner is less accurate). The returned corners follow
+//    OpenCV's pixel convention below, whatever interpolateCornersCharuco's
+//    own refinement returns (docs/images.md). Partial views: any subset of
+//    the corners, by id.
 //  - circle grids: cv::findCirclesGrid (CALIB_CB_SYMMETRIC_GRID or
 //    CALIB_CB_ASYMMETRIC_GRID) with cv::SimpleBlobDetector's defaults but the
 //    blob area, from 9 px to the image area over the number of circles. A
@@ -106,15 +105,9 @@ std::optional<ChessboardDetector> StringToChessboardDetector(const std::string& 
 enum class HomographyStatistic { kMax, kMean };
 
 struct DetectionOptions {
-  // The default is the classic detector, by this rule: the sector-based one
-  // would have to be more accurate on images blurred as optics blur them
-  // (not only on razor-sharp renders) and fit the image pipeline's time
-  // budget. Measured on rendered images (bench/detector_benchmark.cc), it
-  // is neither: its RMS error is lower only on unblurred images, higher on
-  // blurred and oblique ones, its largest errors are larger throughout, and
-  // it takes far more time per image (without CALIB_CB_ACCURACY it is
-  // faster but less accurate than the classic one everywhere). It does find
-  // more boards in oblique and noisy views.
+  // The chessboard detector; the classic one by default (why, with the
+  // measurements: docs/images.md). The sector-based one finds more boards
+  // in oblique and noisy views.
   ChessboardDetector chessboard_detector = ChessboardDetector::kClassic;
   // Classic chessboard: cornerSubPix's half window w, pixels (the window is
   // 2 w + 1 wide). 0: per corner, 0.4 times the smallest L-infinity distance

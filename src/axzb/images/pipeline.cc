@@ -537,7 +537,7 @@ CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p
   const auto fallback = [&](const std::string& why) {
     choice.chosen = CameraRefinement::kRefine;
     choice.cross_validated = false;
-    choice.reason = "refine (the fallback): " + why;
+    choice.reason = "the fallback, as " + why;
     return choice;
   };
   if (n - largest_fold < std::max(kMinStations, kIntrinsicsMinViews)) {
@@ -619,6 +619,7 @@ CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p
     if (!choice.candidates[c].ok) continue;
     if (best < 0 || choice.candidates[c].holdout_rms_px < choice.candidates[best].holdout_rms_px) best = c;
   }
+  const double lowest = best >= 0 ? choice.candidates[best].holdout_rms_px : kNaN;
   for (int c = best + 1; best >= 0 && c < 3; ++c) {
     if (choice.candidates[c].ok &&
         choice.candidates[c].holdout_rms_px <= (1.0 + ctx.options.selection_margin) * choice.candidates[best].holdout_rms_px) {
@@ -635,9 +636,12 @@ CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p
     others += std::string(others.empty() ? "" : ", ") + CameraRefinementToString(cand.refinement) + " " +
               (cand.ok ? Printf("%.3f px", cand.holdout_rms_px) : "failed (" + cand.message + ")");
   }
-  choice.reason = std::string(CameraRefinementToString(choice.chosen)) + ": the lowest held-out RMS of a " +
-                  std::to_string(folds) + "-fold cross-validation on " + std::to_string(n) + " stations (" +
-                  Printf("%.3f px", choice.candidates[best].holdout_rms_px) + "; " + others + ")";
+  choice.reason = "the lowest held-out RMS of a " + std::to_string(folds) + "-fold cross-validation on " +
+                  std::to_string(n) + " stations (" + std::string(CameraRefinementToString(choice.chosen)) + " " +
+                  Printf("%.3f px", choice.candidates[best].holdout_rms_px) + "; " + others + ")" +
+                  (best > 0 && choice.candidates[best].holdout_rms_px > lowest
+                       ? Printf(", or within %.0f %% of it, refining less", 100.0 * ctx.options.selection_margin)
+                       : "");
   return choice;
 }
 

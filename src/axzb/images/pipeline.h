@@ -195,8 +195,8 @@ struct CameraRefinementChoice {
   CameraRefinement chosen = CameraRefinement::kRefine;
   bool cross_validated = false;  // false: the fallback of the header
   int folds = 0;
-  // In words, with the figures: "refine-intrinsics: the lowest held-out
-  // RMS of a 5-fold cross-validation on the 20 stations (0.312 px; refine
+  // In words, with the figures: "the lowest held-out RMS of a 5-fold
+  // cross-validation on 20 stations (refine-intrinsics 0.312 px; refine
   // 0.318 px, hold 0.452 px)".
   std::string reason;
   std::vector<CameraRefinementCandidate> candidates;  // refine, refine-intrinsics, hold
@@ -220,7 +220,7 @@ struct ImageCalibrationResult : Outcome {  // the message names the file or stat
   int used_points = 0;
   std::vector<ImageStationReport> stations;
   // Covariance of (w_X, v_X, w_Z, v_Z) in the convention of `ml`
-  // (CONTRACT.md), and of (fx, fy, cx, cy, dist...) when the camera was
+  // (model/uncertainty.h), and of (fx, fy, cx, cy, dist...) when the camera was
   // refined (refine.h).
   std::optional<Uncertainty> uncertainty;
   Eigen::MatrixXd camera_covariance;

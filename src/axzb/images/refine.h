@@ -21,7 +21,7 @@
 //
 // Solver: Ceres Levenberg-Marquardt, one residual block per detected point
 // (2 residuals, px, each under the loss), X and Z parameter blocks on SE(3)
-// in the right-perturbation convention of CONTRACT.md (internal/
+// in the right-perturbation convention of model/uncertainty.h (internal/
 // refine_problem.h), intrinsics (fx, fy, cx, cy) and distortion blocks free
 // or held (options), exact analytic Jacobians from cv::projectPoints' own
 // derivatives chained with d p_c / d(w_X, v_X, w_Z, v_Z) (the derivation:
@@ -78,7 +78,7 @@
 //     sigma^2 = sum r^2 / (2m - p)      (pixel_sigma),
 // C = sigma^2 (J^T J)^-1. The X, Z block of C (the marginal covariance of X
 // and Z with the intrinsics estimated too) is `uncertainty`, ordered
-// (w_X, v_X, w_Z, v_Z), rotations in radians, as `ml`'s (CONTRACT.md).
+// (w_X, v_X, w_Z, v_Z), rotations in radians, as `ml`'s (model/uncertainty.h).
 // When only free intrinsics are undetermined (J^T J singular outside X and
 // Z), the X, Z block is the inverse of the Schur complement with the
 // pseudo-inverse of the intrinsics' block, and the camera has no

@@ -1,6 +1,6 @@
 // The two camera setups and how each maps onto A_i X = Z B_i (problem.h),
-// with B_i = base_from_flange, the robot's pose at station i (CONTRACT.md,
-// calibrate-images):
+// with B_i = base_from_flange, the robot's pose at station i (the
+// manifest's `robot` of calibrate-images):
 //  - eye-in-hand (camera on the flange, target fixed in the cell):
 //      A_i = target_from_camera,  X = camera_from_flange,  Z = target_from_base,
 //      camera_from_target = X inv(B_i) inv(Z);

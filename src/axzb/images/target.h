@@ -1,6 +1,6 @@
 // Calibration targets: which points a target has and where they are in its
 // own frame (the target frame, z = 0 on its plane), in the user's length
-// unit (the unit of the robot translations, CONTRACT.md).
+// unit (the unit of the robot translations).
 //
 // Types and their OpenCV counterparts (the detector of each is OpenCV's;
 // detect.h):

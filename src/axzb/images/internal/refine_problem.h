@@ -5,7 +5,7 @@
 // Parameter blocks:
 //   X, Z        7 doubles, Eigen quaternion (x, y, z, w) then translation, on
 //               RigidManifold: Plus(x, (w, v)) = (R Exp(w), t + v), the
-//               library's right perturbation (CONTRACT.md). Ceres'
+//               library's right perturbation (model/uncertainty.h). Ceres'
 //               ProductManifold<EigenQuaternionManifold, EuclideanManifold<3>>
 //               is not that: its quaternion Plus multiplies on the left,
 //               Exp(delta) q with the angle 2 |delta|.

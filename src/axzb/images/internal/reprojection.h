@@ -12,7 +12,7 @@
 // d u^ / d(cx, cy) are its dpdf and dpdc blocks, d u^ / d dist its dpddist
 // block (OpenCV's order). Then d r / d(w_X, v_X, w_Z, v_Z) =
 // (d u^ / d p_c)(d p_c / d(w_X, v_X, w_Z, v_Z)), with the right perturbation
-// X' = (R_X Exp(w_X), t_X + v_X), Z' likewise (CONTRACT.md), and Exp(w) q ~=
+// X' = (R_X Exp(w_X), t_X + v_X), Z' likewise (model/uncertainty.h), and Exp(w) q ~=
 // q + w x q = q - [q]x w:
 //
 //  eye-in-hand, p_c = X inv(B) inv(Z) p:
