@@ -520,6 +520,86 @@ std::string MotionDegeneracy(const Context& ctx, const Posed& p) {
 
 // ------------------------------------------------------ the choice (kAuto)
 
+// One fold of kAuto's cross-validation: per candidate the held-out sum of
+// squares and points (NaN: it did not fit, with the reason).
+struct FoldScores {
+  std::array<double, 3> sum;
+  std::array<int, 3> count{};
+  std::array<std::string, 3> failure;
+};
+
+// The three candidates fitted without the stations `held_out` (the camera
+// calibrated from the others), each started from (X0, Z0), and scored on
+// them.
+FoldScores ScoreFold(const Context& ctx, const Posed& p, const Rigid3& X0, const Rigid3& Z0,
+                     const std::vector<int>& held_out) {
+  FoldScores scores;
+  scores.sum.fill(kNaN);
+  std::vector<int> training;
+  for (int i : p.posed) {
+    if (!std::binary_search(held_out.begin(), held_out.end(), i)) training.push_back(i);
+  }
+  const StatusOr<CameraFit> camera = FitCamera(ctx, training);
+  if (!camera.ok()) {
+    scores.failure.fill(camera.check.message);
+    return scores;
+  }
+  std::vector<StationObservation> stations = p.stations;
+  for (int i : held_out) stations[i].observation = TargetObservation();
+  for (int c = 0; c < 3; ++c) {
+    RefineOptions options = RefineOptionsFor(ctx, kCandidates[c], camera.value.higher_order_fixed);
+    options.compute_uncertainty = false;
+    const RefineResult r =
+        internal::RefineCore(ctx.dataset.setup, ctx.points, camera.value.camera, stations, X0, Z0, options);
+    if (!r.ok()) {
+      scores.failure[c] = RefineFailure(r);
+      continue;
+    }
+    scores.sum[c] = 0.0;
+    for (int i : held_out) {
+      const TargetObservation& o = p.stations[i].observation;
+      const std::vector<Eigen::Vector2d> u = internal::PredictCore(
+          ctx.dataset.setup, ctx.points, r.camera, r.X, r.Z, p.stations[i].base_from_flange, o.ids);
+      for (size_t k = 0; k < o.size(); ++k) scores.sum[c] += (u[k] - o.pixels[k]).squaredNorm();
+      scores.count[c] += static_cast<int>(o.size());
+    }
+  }
+  return scores;
+}
+
+// The candidates' held-out RMS over the folds every candidate fitted; a
+// candidate that failed a fold another one fitted is out. Returns the
+// number of folds compared.
+int Tally(const std::vector<FoldScores>& folds, CameraRefinementChoice& choice) {
+  double total[3] = {0.0, 0.0, 0.0};
+  int points[3] = {0, 0, 0};
+  int common = 0;
+  for (size_t c = 0; c < 3; ++c) choice.candidates[c].ok = true;
+  for (size_t f = 0; f < folds.size(); ++f) {
+    const std::array<double, 3>& sum = folds[f].sum;
+    const bool any = std::any_of(sum.begin(), sum.end(), [](double v) { return std::isfinite(v); });
+    const bool all = std::all_of(sum.begin(), sum.end(), [](double v) { return std::isfinite(v); });
+    for (int c = 0; c < 3; ++c) {
+      CameraRefinementCandidate& candidate = choice.candidates[c];
+      if (any && !std::isfinite(sum[c]) && candidate.ok) {
+        candidate.ok = false;
+        candidate.message = "fold " + std::to_string(f) + ": " + folds[f].failure[c];
+      }
+    }
+    if (!all) continue;
+    ++common;
+    for (int c = 0; c < 3; ++c) {
+      total[c] += sum[c];
+      points[c] += folds[f].count[c];
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    choice.candidates[c].num_points = points[c];
+    if (common > 0) choice.candidates[c].holdout_rms_px = std::sqrt(total[c] / std::max(points[c], 1));
+  }
+  return common;
+}
+
 // kAuto's cross-validation (header) on the posed stations of a fit, each
 // candidate started from (X0, Z0).
 CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p, const Rigid3& X0,
@@ -531,117 +611,54 @@ CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p
     candidate.holdout_rms_px = kNaN;
     choice.candidates.push_back(candidate);
   }
-  const int n = static_cast<int>(p.posed.size());
-  const int folds = std::min(ctx.options.selection_folds, n);
-  const int largest_fold = (n + folds - 1) / folds;
   const auto fallback = [&](const std::string& why) {
     choice.chosen = CameraRefinement::kRefine;
     choice.cross_validated = false;
     choice.reason = "the fallback, as " + why;
     return choice;
   };
-  if (n - largest_fold < std::max(kMinStations, kIntrinsicsMinViews)) {
+  const int n = static_cast<int>(p.posed.size());
+  const int folds = std::min(ctx.options.selection_folds, n);
+  if (n - (n + folds - 1) / folds < std::max(kMinStations, kIntrinsicsMinViews)) {
     return fallback(std::to_string(n) + " stations are too few to cross-validate the choice");
   }
   choice.folds = folds;
-  const std::vector<std::vector<int>> dealt = internal::DealFolds(p.posed, folds, ctx.options.holdout_seed);
-  // Per fold and candidate: the held-out sum of squares and points; NaN: no fit.
-  std::vector<std::array<double, 3>> sums(folds);
-  std::vector<std::array<int, 3>> counts(folds);
-  for (int f = 0; f < folds; ++f) {
-    sums[f].fill(kNaN);
-    counts[f].fill(0);
-    std::vector<int> training;
-    for (int i : p.posed) {
-      if (!std::binary_search(dealt[f].begin(), dealt[f].end(), i)) training.push_back(i);
-    }
-    const StatusOr<CameraFit> camera = FitCamera(ctx, training);
-    if (!camera.ok()) {
-      for (CameraRefinementCandidate& c : choice.candidates) {
-        if (c.message.empty()) c.message = "fold " + std::to_string(f) + ": " + camera.check.message;
-      }
-      continue;
-    }
-    std::vector<StationObservation> stations = p.stations;
-    for (int i : dealt[f]) stations[i].observation = TargetObservation();
-    for (int c = 0; c < 3; ++c) {
-      RefineOptions options = RefineOptionsFor(ctx, kCandidates[c], camera.value.higher_order_fixed);
-      options.compute_uncertainty = false;
-      const RefineResult r = internal::RefineCore(ctx.dataset.setup, ctx.points, camera.value.camera,
-                                                  stations, X0, Z0, options);
-      if (!r.ok()) {
-        if (choice.candidates[c].message.empty()) {
-          choice.candidates[c].message = "fold " + std::to_string(f) + ": " + RefineFailure(r);
-        }
-        continue;
-      }
-      double sum = 0.0;
-      int count = 0;
-      for (int i : dealt[f]) {
-        const TargetObservation& o = p.stations[i].observation;
-        const std::vector<Eigen::Vector2d> u = internal::PredictCore(
-            ctx.dataset.setup, ctx.points, r.camera, r.X, r.Z, p.stations[i].base_from_flange, o.ids);
-        for (size_t k = 0; k < o.size(); ++k) sum += (u[k] - o.pixels[k]).squaredNorm();
-        count += static_cast<int>(o.size());
-      }
-      sums[f][c] = sum;
-      counts[f][c] = count;
-    }
+  std::vector<FoldScores> scores;
+  for (const std::vector<int>& held_out : internal::DealFolds(p.posed, folds, ctx.options.holdout_seed)) {
+    scores.push_back(ScoreFold(ctx, p, X0, Z0, held_out));
   }
-  // Compared on the folds every candidate fitted; a candidate that failed
-  // a fold another one fitted is out.
-  double total[3] = {0.0, 0.0, 0.0};
-  int points[3] = {0, 0, 0};
-  int common = 0;
-  for (int f = 0; f < folds; ++f) {
-    const bool any = std::any_of(sums[f].begin(), sums[f].end(), [](double s) { return std::isfinite(s); });
-    const bool all = std::all_of(sums[f].begin(), sums[f].end(), [](double s) { return std::isfinite(s); });
-    for (int c = 0; c < 3 && any; ++c) {
-      if (!std::isfinite(sums[f][c])) choice.candidates[c].ok = false;
-    }
-    if (!all) continue;
-    ++common;
-    for (int c = 0; c < 3; ++c) {
-      total[c] += sums[f][c];
-      points[c] += counts[f][c];
-    }
-  }
-  for (int c = 0; c < 3; ++c) {
-    CameraRefinementCandidate& cand = choice.candidates[c];
-    cand.ok = cand.message.empty();
-    cand.num_points = points[c];
-    if (common > 0) cand.holdout_rms_px = std::sqrt(total[c] / std::max(points[c], 1));
-  }
+  const int common = Tally(scores, choice);
   // The lowest held-out RMS; a candidate that refines less (later in
-  // kCandidates) wins when within selection_margin of it.
+  // kCandidates) wins when within selection_margin of that lowest.
   int best = -1;
   for (int c = 0; c < 3 && common > 0; ++c) {
     if (!choice.candidates[c].ok) continue;
     if (best < 0 || choice.candidates[c].holdout_rms_px < choice.candidates[best].holdout_rms_px) best = c;
   }
-  const double lowest = best >= 0 ? choice.candidates[best].holdout_rms_px : kNaN;
-  for (int c = best + 1; best >= 0 && c < 3; ++c) {
+  if (best < 0) return fallback("no fold of the cross-validation fitted all three candidates");
+  const double lowest = choice.candidates[best].holdout_rms_px;
+  for (int c = best + 1; c < 3; ++c) {
     if (choice.candidates[c].ok &&
-        choice.candidates[c].holdout_rms_px <= (1.0 + ctx.options.selection_margin) * choice.candidates[best].holdout_rms_px) {
+        choice.candidates[c].holdout_rms_px <= (1.0 + ctx.options.selection_margin) * lowest) {
       best = c;
     }
   }
-  if (best < 0) return fallback("no fold of the cross-validation fitted all three candidates");
   choice.chosen = kCandidates[best];
   choice.cross_validated = true;
   std::string others;
   for (int c = 0; c < 3; ++c) {
     if (c == best) continue;
-    const CameraRefinementCandidate& cand = choice.candidates[c];
-    others += std::string(others.empty() ? "" : ", ") + CameraRefinementToString(cand.refinement) + " " +
-              (cand.ok ? Printf("%.3f px", cand.holdout_rms_px) : "failed (" + cand.message + ")");
+    const CameraRefinementCandidate& candidate = choice.candidates[c];
+    others += std::string(others.empty() ? "" : ", ") + CameraRefinementToString(candidate.refinement) + " " +
+              (candidate.ok ? Printf("%.3f px", candidate.holdout_rms_px) : "failed (" + candidate.message + ")");
   }
-  choice.reason = "the lowest held-out RMS of a " + std::to_string(folds) + "-fold cross-validation on " +
-                  std::to_string(n) + " stations (" + std::string(CameraRefinementToString(choice.chosen)) + " " +
-                  Printf("%.3f px", choice.candidates[best].holdout_rms_px) + "; " + others + ")" +
-                  (best > 0 && choice.candidates[best].holdout_rms_px > lowest
-                       ? Printf(", or within %.0f %% of it, refining less", 100.0 * ctx.options.selection_margin)
-                       : "");
+  const bool tie = choice.candidates[best].holdout_rms_px > lowest;
+  choice.reason = (tie ? Printf("within %.3g %% of the lowest", 100.0 * ctx.options.selection_margin) +
+                             std::string(" held-out RMS, refining less,")
+                       : std::string("the lowest held-out RMS")) +
+                  " in a " + std::to_string(folds) + "-fold cross-validation on " + std::to_string(n) +
+                  " stations (" + std::string(CameraRefinementToString(choice.chosen)) + " " +
+                  Printf("%.3f px", choice.candidates[best].holdout_rms_px) + "; " + others + ")";
   return choice;
 }
 

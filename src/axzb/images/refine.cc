@@ -540,19 +540,15 @@ void Assess(const Refinement& r, const std::vector<ImageLinearization>& lin, dou
   result.camera_covariance = A * camera_block * A.transpose();
 }
 
-}  // namespace
-
-namespace internal {
-
-RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& points,
-                        const CameraModel& camera, const std::vector<StationObservation>& stations,
-                        const Rigid3& X0, const Rigid3& Z0, const RefineOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RefineResult result;
-  const size_t n = stations.size();
-  result.stations.resize(n);
-  Refinement r(setup, options);
-  for (size_t i = 0; i < n; ++i) {
+// The images of the stations with points, the parameter blocks, and the
+// stations of the first round (not those the start puts behind the
+// camera: they cannot enter it). `reasons` has one entry per image.
+Check Prepare(Refinement& r, const std::vector<Eigen::Vector3d>& points, const CameraModel& camera,
+              const std::vector<StationObservation>& stations, const Rigid3& X0, const Rigid3& Z0,
+              RefineResult& result, std::vector<std::string>& reasons) {
+  const RefineOptions& options = r.options;
+  result.stations.resize(stations.size());
+  for (size_t i = 0; i < stations.size(); ++i) {
     result.stations[i].num_points = static_cast<int>(stations[i].observation.size());
     result.stations[i].rms_px = kNaN;
     if (stations[i].observation.size() == 0) {
@@ -573,11 +569,9 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
   r.num_parameters = 12 + r.blocks.intrinsics_tangent + r.blocks.distortion_tangent;
   r.params = RefineParameters::From(Rigid3(ProjectToSO3(X0.rotation), X0.translation),
                                     Rigid3(ProjectToSO3(Z0.rotation), Z0.translation), camera.K, dist);
-
-  // Stations the start puts behind the camera cannot enter the first round.
-  std::vector<ImageLinearization> lin = r.Linearize(false);
+  const std::vector<ImageLinearization> lin = r.Linearize(false);
   r.used.assign(r.images.size(), true);
-  std::vector<std::string> reasons(r.images.size());
+  reasons.assign(r.images.size(), "");
   for (size_t j = 0; j < r.images.size(); ++j) {
     if (!AllInFront(lin[j])) {
       r.used[j] = false;
@@ -595,8 +589,15 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
                                              " points cannot determine " +
                                              std::to_string(r.num_parameters) + " parameters");
   }
+  return Check::Ok();
+}
 
-  double sigma = RobustSigma(lin, r.used, r.num_parameters, options.min_pixel_sigma);
+// The solve-and-judge rounds of the header. A round that does not
+// converge ends them, with the result's status kNoConvergence; a failure
+// of the solver or every station behind the camera is returned. `sigma`
+// is the robust pixel sigma, at the start and then at each estimate.
+Check Rounds(Refinement& r, RefineResult& result, std::vector<std::string>& reasons, double& sigma) {
+  const RefineOptions& options = r.options;
   result.converged = true;
   for (int round = 1; round <= options.max_rounds; ++round) {
     result.rounds = round;
@@ -613,10 +614,10 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
       result.message = "refine: round " + std::to_string(round) + " did not converge in " +
                        std::to_string(options.max_iterations) +
                        " iterations (the stations may not determine X and Z, or the start is far off)";
-      break;
+      return Check::Ok();
     }
     // Statistics at the round's estimate, and the stations of the next.
-    lin = r.Linearize(false);
+    const std::vector<ImageLinearization> lin = r.Linearize(false);
     sigma = RobustSigma(lin, r.used, r.num_parameters, options.min_pixel_sigma);
     if (round == options.max_rounds) break;
     std::vector<double> rms(r.images.size(), kNaN);
@@ -626,11 +627,11 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
     std::string warning;
     std::vector<std::string> next_reasons(r.images.size());
     const std::vector<bool> next = NextUsed(r, lin, rms, sigma, &warning, &next_reasons, round);
-    if (std::count(next.begin(), next.end(), true) < 3) {
+    const int kept = static_cast<int>(std::count(next.begin(), next.end(), true));
+    if (kept < 3) {
       return Failure(Status::kInvalidInput, "refine: the estimate of round " + std::to_string(round) +
                                                 " puts the target behind the camera at all but " +
-                                                std::to_string(std::count(next.begin(), next.end(), true)) +
-                                                " stations");
+                                                std::to_string(kept) + " stations");
     }
     if (!warning.empty()) result.warnings.push_back(warning);
     const double new_scale = options.loss_scale_sigmas * sigma;
@@ -641,8 +642,14 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
     for (size_t j = 0; j < r.images.size(); ++j) reasons[j] = next[j] ? "" : next_reasons[j];
     if (same && scale_settled) break;
   }
+  return Check::Ok();
+}
 
-  // The final estimate and its report.
+// The final estimate, per station and overall, and (converged) its
+// uncertainty and observability.
+Check Report(const Refinement& r, const CameraModel& camera, const std::vector<std::string>& reasons,
+             double sigma, RefineResult& result) {
+  const RefineOptions& options = r.options;
   result.X = r.params.X();
   result.Z = r.params.Z();
   result.camera = camera;
@@ -653,7 +660,7 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
     return Failure(Status::kNoConvergence, "refine: the refined camera is not valid (" + error + ")");
   }
   const bool jacobians = options.compute_uncertainty || options.check_observability;
-  lin = r.Linearize(jacobians);
+  const std::vector<ImageLinearization> lin = r.Linearize(jacobians);
   double sum_squares = 0.0;
   for (size_t j = 0; j < r.images.size(); ++j) {
     StationRefinement& s = result.stations[r.with_points[j]];
@@ -673,6 +680,26 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
     result.status = Status::kOk;
     if (jacobians) Assess(r, lin, sum_squares / dof, result);
   }
+  return Check::Ok();
+}
+
+}  // namespace
+
+namespace internal {
+
+RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& points,
+                        const CameraModel& camera, const std::vector<StationObservation>& stations,
+                        const Rigid3& X0, const Rigid3& Z0, const RefineOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RefineResult result;
+  Refinement r(setup, options);
+  std::vector<std::string> reasons;
+  Check check = Prepare(r, points, camera, stations, X0, Z0, result, reasons);
+  if (!check.ok()) return check;
+  double sigma = RobustSigma(r.Linearize(false), r.used, r.num_parameters, options.min_pixel_sigma);
+  check = Rounds(r, result, reasons, sigma);
+  if (check.ok()) check = Report(r, camera, reasons, sigma, result);
+  if (!check.ok()) return check;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
