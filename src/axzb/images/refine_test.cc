@@ -285,6 +285,71 @@ TEST(RefineOnImages, LeavesOutAStationWithAWrongRobotPose) {
   }
 }
 
+// Outlier stations are never left out when the rest would not determine X
+// and Z: 6 stations of one flange orientation and 2 others, one of them
+// with a wrong robot pose; leaving it out would leave 2 orientations.
+TEST(RefineOnImages, NeverLeavesTheRestUndetermined) {
+  SyntheticImagesOptions o;
+  o.stations = 8;
+  o.seed = 43;
+  o.pixel_sigma = 0.3;
+  o.motion.shared_stations = 6;
+  o.motion.shared_orientations = 1;
+  SyntheticImages s = MakeSyntheticImages(o);
+  ASSERT_EQ(s.stations.size(), 8u);
+  Rigid3& B = s.stations[7].base_from_flange;
+  B.rotation = B.rotation * ExpSO3(Eigen::Vector3d(0.0, 1.5 * kRadPerDeg, 0.0));
+  const RefineResult r = RefineFromPerturbedTruth(s, {}, 12);
+  EXPECT_TRUE(r.stations[7].used) << r.stations[7].reason;
+  EXPECT_EQ(r.used_stations, 8);
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned = warned || w.find("but without them") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+// A station the start puts behind the camera comes back once the estimate
+// explains it (every station is judged again after every round).
+TEST(RefineOnImages, AStationLeftOutByTheStartComesBack) {
+  const SyntheticImages s = Scene(CameraSetup::kEyeInHand, 10, 45);
+  Rng rng(3);
+  const Rigid3 X0 = PerturbPose(s.X, 1.0 * kRadPerDeg, 5.0, rng);
+  const Rigid3 Z0 = PerturbPose(s.Z, 1.0 * kRadPerDeg, 5.0, rng);
+  // camera_from_target = X inv(B) inv(Z): moving inv(Z) by d (base frame)
+  // moves the target by R_X R_B^T d in each camera, so along the optical
+  // axis by v_i . d with v_i = R_B_i R_X^T e_z. Moving it against station
+  // 0's v_0 less the stations' mean brings it towards station 0's camera
+  // faster than towards the others'; stop at the first step that puts
+  // points behind a camera.
+  std::vector<Eigen::Vector3d> v;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const StationObservation& st : s.stations) {
+    v.push_back(st.base_from_flange.rotation * X0.rotation.transpose() * Eigen::Vector3d::UnitZ());
+    mean += v.back() / static_cast<double>(s.stations.size());
+  }
+  const Eigen::Vector3d d = -(v[0] - mean).normalized();
+  const auto behind = [&](const Rigid3& Z) {
+    std::vector<int> out;
+    for (size_t i = 0; i < s.stations.size(); ++i) {
+      const Rigid3 T = CameraFromTarget(s.setup, X0, Z, s.stations[i].base_from_flange);
+      bool any = false;
+      for (const Eigen::Vector3d& p : s.target.Points()) any = any || (T * p).z() <= 0.0;
+      if (any) out.push_back(static_cast<int>(i));
+    }
+    return out;
+  };
+  const Rigid3 target_in_base = Z0.Inverse();
+  Rigid3 Z_bad = Z0;
+  for (double t = 0.0; t < 1000.0 && behind(Z_bad).empty(); t += 5.0) {
+    Z_bad = Rigid3(target_in_base.rotation, target_in_base.translation + t * d).Inverse();
+  }
+  ASSERT_EQ(behind(Z_bad), std::vector<int>{0});
+  const RefineResult r = RefineOnImages(s.setup, s.target, s.camera, s.stations, X0, Z_bad);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.stations[0].used) << r.stations[0].reason;
+  EXPECT_EQ(r.used_stations, 10);
+  EXPECT_LT(Nees(r, s), kChi2_12_999);
+}
+
 TEST(RefineOnImages, ReportsUndetectedStations) {
   SyntheticImages s = Scene(CameraSetup::kEyeInHand, 8, 41);
   s.stations[2].observation = {};
