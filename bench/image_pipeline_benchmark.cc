@@ -42,6 +42,7 @@
 #include <Eigen/Cholesky>
 
 #include "axzb/app/image_dataset_io.h"
+#include "axzb/app/image_files.h"
 #include "axzb/calibration/calibrate.h"
 #include "axzb/images/detect.h"
 #include "axzb/images/pipeline.h"

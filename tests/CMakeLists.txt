@@ -8,7 +8,7 @@ list(FILTER AXZB_SUITE_TESTS EXCLUDE REGEX "cli_test\\.cc$")
 
 add_executable(axzb_tests ${AXZB_UNIT_TESTS} ${AXZB_SUITE_TESTS})
 target_include_directories(axzb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(axzb_tests PRIVATE axzb axzb_simulation axzb_images axzb_planning axzb_app GTest::gtest GTest::gmock GTest::gtest_main
+target_link_libraries(axzb_tests PRIVATE axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app GTest::gtest GTest::gmock GTest::gtest_main
   nlohmann_json::nlohmann_json)
 if(AXZB_WITH_OPENCV)
   target_link_libraries(axzb_tests PRIVATE axzb_opencv_reference)
@@ -27,8 +27,9 @@ add_dependencies(axzb_cli_tests axzb_cli)
 gtest_discover_tests(axzb_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The install prefix holds only public headers, and each compiles alone.
-# The images and app layers' headers use OpenCV types (cv::Mat), so OpenCV's
-# include directories join Eigen's (a list, passed with '|' for ';').
+# The image pipeline's headers and the app layer's image files use OpenCV
+# types (cv::Mat): OpenCV's include directories join Eigen's for them (a
+# list, passed with '|' for ';'), and for them only.
 get_target_property(AXZB_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 string(REPLACE ";" "|" AXZB_OPENCV_INCLUDE "${OpenCV_INCLUDE_DIRS}")
 add_test(NAME Install.PublicHeadersCompileAlone
@@ -36,4 +37,24 @@ add_test(NAME Install.PublicHeadersCompileAlone
           -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_headers_prefix
           -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INCLUDE=${AXZB_EIGEN_INCLUDE}
           "-DOPENCV_INCLUDE=${AXZB_OPENCV_INCLUDE}"
+          "-DOPENCV_HEADERS=axzb/images/|axzb/app/image_files.h|axzb/app/image_calibration_json.h|axzb/app/image_report.h"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_headers_test.cmake)
+
+# The include graph against the layer table of DEVELOPING.md (its single
+# source), and that check run on a tree with planted violations, which it
+# must report.
+add_test(NAME Layers.IncludeGraph
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_test.cmake)
+add_test(NAME Layers.IncludeGraphCatchesViolations
+  COMMAND ${CMAKE_COMMAND} -DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/include_graph_test.cmake
+          -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/include_graph_fixture
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_fixture_test.cmake)
+
+# The README's library snippet (its CMakeLists.txt and sources), configured,
+# built and run against the installed package.
+add_test(NAME Install.ReadmeConsumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/readme_consumer -DCXX=${CMAKE_CXX_COMPILER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_consumer_test.cmake)
+set_tests_properties(Install.ReadmeConsumer PROPERTIES TIMEOUT 900)

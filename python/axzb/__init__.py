@@ -21,10 +21,12 @@ from . import _axzb
 from ._axzb import (
     CalibrationResult,
     Camera,
+    Certificate,
     ImageCalibrationResult,
     Simulation,
     Uncertainty,
     calibrate,
+    certify,
     cramer_rao_bound,
     from_opencv,
     matrix_to_quaternion,
@@ -38,11 +40,13 @@ from ._axzb import (
 __all__ = [
     "CalibrationResult",
     "Camera",
+    "Certificate",
     "ImageCalibrationResult",
     "Simulation",
     "Uncertainty",
     "calibrate",
     "calibrate_images",
+    "certify",
     "check",
     "cramer_rao_bound",
     "from_opencv",
@@ -118,7 +122,7 @@ def calibrate_images(manifest=None, *, images=None, robot=None, target=None, set
     """Images in, calibration out (axzb calibrate-images).
 
     Either a data set:
-      manifest: a path (a JSON manifest of CONTRACT.md, industrial_calibration's
+      manifest: a path (a JSON manifest of docs/formats.md, industrial_calibration's
         cal_data.yaml, or a RWHEC directory), or the manifest as a dict (its
         image paths relative to base_dir, default the current directory);
     or the data directly:

@@ -1,5 +1,5 @@
-// The pictures of `calibrate-images --report DIR`: what a person looks at
-// to judge an image calibration.
+// The pictures of `calibrate-images --report DIR` (docs/formats.md): what a
+// person looks at to judge an image calibration.
 //
 // Written into DIR (created if needed):
 //  - images/NNN_<name>.png: every image with its detected points (green

@@ -1,5 +1,5 @@
 // Images in, calibration out: the image pipeline behind `axzb
-// calibrate-images` and the Python `calibrate_images`.
+// calibrate-images` (docs/formats.md) and the Python `calibrate_images`.
 //
 // Given a data set (dataset.h: the setup, the target, optionally the
 // camera, and per station an image and the robot pose B_i =
@@ -38,7 +38,7 @@
 //     camera too, when it is calibrated from the images, and the choice of
 //     what to refine) predicts where the target appears in them from their
 //     robot poses alone.
-// X and Z keep the meaning of A_i X = Z B_i (setup.h).
+// X and Z keep the meaning of A_i X = Z B_i (setup.h, docs/formats.md).
 //
 // What to refine of the camera (CameraRefinement): its intrinsics and
 // distortion with X and Z, the intrinsics (fx, fy, cx, cy) only, or
@@ -220,7 +220,7 @@ struct ImageCalibrationResult : Outcome {  // the message names the file or stat
   int used_points = 0;
   std::vector<ImageStationReport> stations;
   // Covariance of (w_X, v_X, w_Z, v_Z) in the convention of `ml`
-  // (model/uncertainty.h), and of (fx, fy, cx, cy, dist...) when the camera was
+  // (docs/formats.md), and of (fx, fy, cx, cy, dist...) when the camera was
   // refined (refine.h).
   std::optional<Uncertainty> uncertainty;
   Eigen::MatrixXd camera_covariance;

@@ -1,5 +1,5 @@
 // The residual of one pair of A_i X = Z B_i in the perturbation convention
-// of the noise model (CONTRACT.md: R (+) w = R Exp(w), t (+) v = t + v),
+// of the noise model (docs/formats.md: R (+) w = R Exp(w), t (+) v = t + v),
 // its derivatives and its first-order covariance: the building blocks of
 // `ml`, the uncertainty, the robust path, the diagnostics, the planner and
 // the drift check.
@@ -35,6 +35,9 @@ struct PairLinearization {
   Vector6d residual;       // e_i = (rotation, translation)
   Matrix6x12d jacobian;    // d e_i / d(w_X, v_X, w_Z, v_Z), exact
   Matrix6d noise_b_jacobian;  // J_Bi: d A^_i / d n_Bi, first order
+  // d e_i / d(w_B, v_B) for B_i perturbed as (R_B Exp(w_B), t_B + v_B),
+  // exact: -diag(Jl^-1(e_rot), I) J_Bi.
+  Matrix6d b_jacobian;
 };
 PairLinearization LinearizePair(const PosePair& pair, const Rigid3& X, const Rigid3& Z);
 
