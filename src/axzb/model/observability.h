@@ -32,7 +32,7 @@
 //    Z (the other parameters alone) is not reported.
 //  - Otherwise C = F^-1 and, per part, the largest standard deviation of
 //    its 3x3 marginal block against a limit: rotations max_rotation_sigma_deg
-//    (10 deg), translations max_translation_sigma (0.5) times the scene
+//    (30 deg), translations max_translation_sigma (0.5) times the scene
 //    length (the size of the cell, e.g. CharacteristicLength of the pairs).
 //    Beyond those the first-order covariance no longer describes the error
 //    (the cost is far from quadratic over the uncertain range), so the
@@ -44,6 +44,9 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "axzb/core/problem.h"
+#include "axzb/core/status.h"
 
 namespace axzb {
 
@@ -82,7 +85,7 @@ std::string MotionReason(const MotionSummary& motion, const MotionOptions& optio
 enum class PosePart { kRotationX, kTranslationX, kRotationZ, kTranslationZ };
 
 struct ObservabilityLimits {
-  double max_rotation_sigma_deg = 10.0;
+  double max_rotation_sigma_deg = 30.0;
   double max_translation_sigma = 0.5;  // times the scene length
   bool IsValid(std::string* error) const;
 };
@@ -122,6 +125,16 @@ struct PoseFrames {
 // (MotionReason), when not empty, follows after ": ".
 std::string DescribeUndetermined(const UndeterminedDirection& direction, double scene_length,
                                  const PoseFrames& frames = {}, const std::string& reason = "");
+
+// Whether `pairs` determine X and Z near (X, Z) under `noise`: the
+// information matrix of the noise model (InformationMatrix, uncertainty.h)
+// judged by AssessObservability on CharacteristicLength(pairs). Ok, or
+// kDegenerate with DescribeUndetermined of the worst direction and the
+// MotionReason of the B_i's rotations. The pairs, X, Z and noise must be
+// valid (the caller's entry point checks them).
+Check CheckDetermined(const std::vector<PosePair>& pairs, const Rigid3& X, const Rigid3& Z,
+                      const NoiseModel& noise, const ObservabilityLimits& limits = {},
+                      const PoseFrames& frames = {});
 
 }  // namespace axzb
 
