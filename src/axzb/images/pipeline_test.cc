@@ -158,7 +158,9 @@ TEST(ImagePipeline, ChoosesWhatToRefineByCrossValidation) {
     best = std::min(best, c.holdout_rms_px);
   }
   for (const CameraRefinementCandidate& c : choice.candidates) {
-    if (c.refinement == choice.chosen) EXPECT_LE(c.holdout_rms_px, (1.0 + ImagePipelineOptions().selection_margin) * best);
+    if (c.refinement == choice.chosen) {
+      EXPECT_LE(c.holdout_rms_px, (1.0 + ImagePipelineOptions().selection_margin) * best);
+    }
   }
   EXPECT_NE(choice.reason.find(CameraRefinementToString(choice.chosen)), std::string::npos) << choice.reason;
   EXPECT_NE(choice.reason.find("cross-validation"), std::string::npos) << choice.reason;
