@@ -350,6 +350,22 @@ TEST(RefineOnImages, AStationLeftOutByTheStartComesBack) {
   EXPECT_LT(Nees(r, s), kChi2_12_999);
 }
 
+// A round stopped by the iteration limit is an error, never a result.
+TEST(RefineOnImages, ARoundThatDoesNotConvergeIsNotOk) {
+  const SyntheticImages s = Scene(CameraSetup::kEyeInHand, 10, 47);
+  RefineOptions options;
+  options.max_iterations = 1;
+  const RefineResult r = RefineFromPerturbedTruth(s, options, 5);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.status, Status::kNoConvergence);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("round 1 did not converge in 1 iterations"), std::string::npos) << r.message;
+  // The same start with the default limit converges.
+  const RefineResult converged = RefineFromPerturbedTruth(s, {}, 5);
+  ASSERT_TRUE(converged.ok()) << converged.message;
+  EXPECT_TRUE(converged.converged);
+}
+
 TEST(RefineOnImages, ReportsUndetectedStations) {
   SyntheticImages s = Scene(CameraSetup::kEyeInHand, 8, 41);
   s.stations[2].observation = {};
