@@ -78,7 +78,7 @@ bool ImagePipelineOptions::IsValid(std::string* error) const {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMinStations = 3;
 const CameraRefinement kCandidates[3] = {CameraRefinement::kRefine,
                                          CameraRefinement::kRefineIntrinsics, CameraRefinement::kHold};
@@ -349,7 +349,7 @@ double ImageRms(const Context& ctx, const CameraModel& camera, const Posed& p, c
     const std::vector<Eigen::Vector2d> u = internal::PredictCore(
         ctx.dataset.setup, ctx.points, camera, X, Z, p.stations[i].base_from_flange, o.ids);
     for (size_t k = 0; k < o.size(); ++k) {
-      if (!((T * ctx.points[o.ids[k]]).z() > 0.0)) return kNaN;
+      if (!((T * ctx.points[o.ids[k]]).z() > 0.0)) return kNoValue;
       sum += (u[k] - o.pixels[k]).squaredNorm();
       ++count;
     }
@@ -534,7 +534,7 @@ struct FoldScores {
 FoldScores ScoreFold(const Context& ctx, const Posed& p, const Rigid3& X0, const Rigid3& Z0,
                      const std::vector<int>& held_out) {
   FoldScores scores;
-  scores.sum.fill(kNaN);
+  scores.sum.fill(kNoValue);
   std::vector<int> training;
   for (int i : p.posed) {
     if (!std::binary_search(held_out.begin(), held_out.end(), i)) training.push_back(i);
@@ -608,7 +608,7 @@ CameraRefinementChoice ChooseCameraRefinement(const Context& ctx, const Posed& p
   for (CameraRefinement c : kCandidates) {
     CameraRefinementCandidate candidate;
     candidate.refinement = c;
-    candidate.holdout_rms_px = kNaN;
+    candidate.holdout_rms_px = kNoValue;
     choice.candidates.push_back(candidate);
   }
   const auto fallback = [&](const std::string& why) {
@@ -754,8 +754,8 @@ void AddWarnings(const Context& ctx, ImageCalibrationResult& result) {
 }
 
 // The result of the full fit, per station and overall.
-void Report(const Context& ctx, const Fit& fit, const std::vector<std::string>& reasons,
-            ImageCalibrationResult& result) {
+void ReportFit(const Context& ctx, const Fit& fit, const std::vector<std::string>& reasons,
+               ImageCalibrationResult& result) {
   const RefineResult& refined = fit.refined;
   result.X = refined.X;
   result.Z = refined.Z;
@@ -790,8 +790,8 @@ void Report(const Context& ctx, const Fit& fit, const std::vector<std::string>& 
     const StationRefinement& r = refined.stations[i];
     s.used = r.used && reasons[i].empty();
     s.reason = !reasons[i].empty() ? reasons[i] : r.used ? "" : r.reason;
-    s.reprojection_rms_px = r.num_points > 0 ? r.rms_px : kNaN;
-    s.holdout_rms_px = kNaN;
+    s.reprojection_rms_px = r.num_points > 0 ? r.rms_px : kNoValue;
+    s.holdout_rms_px = kNoValue;
     const PnPResult& pose = fit.posed.poses[i];
     if (pose.ok()) {
       s.camera_from_target = pose.camera_from_target;
@@ -864,8 +864,8 @@ ImageCalibrationResult CalibrateValidated(Context& ctx, const std::vector<Detect
     s.detected = detections[i].found;
     s.homography = detections[i].homography;
     s.num_points = static_cast<int>(detections[i].observation.size());
-    s.reprojection_rms_px = kNaN;
-    s.holdout_rms_px = kNaN;
+    s.reprojection_rms_px = kNoValue;
+    s.holdout_rms_px = kNoValue;
     if (detections[i].found) {
       ctx.found[i] = detections[i].observation;
       detected.push_back(static_cast<int>(i));
@@ -879,7 +879,7 @@ ImageCalibrationResult CalibrateValidated(Context& ctx, const std::vector<Detect
 
   const StatusOr<Fit> fit = FitStations(ctx, kept, &reasons);
   if (!fit.ok()) return fit.check;
-  Report(ctx, fit.value, reasons, result);
+  ReportFit(ctx, fit.value, reasons, result);
   result.calibrate_seconds = SecondsSince(calibrate_start);
   if (ctx.options.holdout_folds > 0) Holdout(ctx, result);
   AddWarnings(ctx, result);

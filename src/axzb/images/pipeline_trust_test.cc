@@ -20,15 +20,15 @@ namespace axzb {
 namespace {
 
 // The detections of a synthetic set's stations `half` and its data set.
-struct Half {
+struct ImageHalf {
   ImageDataset dataset;
   std::vector<Detection> detections;
 };
 
-Half TakeHalf(const SyntheticImages& data, const std::vector<int>& half, bool with_camera) {
+ImageHalf TakeHalf(const SyntheticImages& data, const std::vector<int>& half, bool with_camera) {
   SyntheticImages sub = data;
   sub.stations.clear();
-  Half h;
+  ImageHalf h;
   for (int i : half) {
     sub.stations.push_back(data.stations[i]);
     Detection d;
@@ -101,7 +101,7 @@ TEST(PipelineTrust, RepeatedOrientationsNeverGiveAConfidentWrongAnswer) {
       for (int trial = 0; trial < 5; ++trial) {
         const std::vector<int> half = RandomSubset(20, 10, rng);
         const bool with_camera = trial % 2 == 0;
-        const Half h = TakeHalf(data, half, with_camera);
+        const ImageHalf h = TakeHalf(data, half, with_camera);
         const ImageCalibrationResult r = CalibrateDetections(h.dataset, h.detections, 640, 480);
         const std::string where = std::string(SetupToString(setup)) + ", " + std::to_string(groups) +
                                   " shared orientations, trial " + std::to_string(trial) +
@@ -131,7 +131,7 @@ TEST(PipelineTrust, ParallelAxesAndPureTranslationsAreRefusedWithTheReason) {
       ASSERT_EQ(data.stations.size(), 16u);
       Rng rng(7 + kind);
       for (int trial = 0; trial < 3; ++trial) {
-        const Half h = TakeHalf(data, RandomSubset(16, 8, rng), trial % 2 == 0);
+        const ImageHalf h = TakeHalf(data, RandomSubset(16, 8, rng), trial % 2 == 0);
         const ImageCalibrationResult r = CalibrateDetections(h.dataset, h.detections, 640, 480);
         const std::string where = std::string(SetupToString(setup)) +
                                   (kind == 0 ? ", parallel axes" : ", pure translations") + ", trial " +
@@ -201,7 +201,7 @@ TEST(PipelineTrust, TheIssuesLargeBoardHalvesAreCalibrated) {
     if (trial > 2 && trial < 10) continue;
     std::vector<int> half = {0, 1, 2, 3, 4, 5};
     for (int k = 0; k < 4; ++k) half.push_back(others[k]);
-    const Half h = TakeHalf(data, half, false);
+    const ImageHalf h = TakeHalf(data, half, false);
     const ImageCalibrationResult r = CalibrateDetections(h.dataset, h.detections, 1920, 1080);
     const std::string where = "large board, trial " + std::to_string(trial);
     EXPECT_TRUE(r.ok()) << where << ": " << r.message;

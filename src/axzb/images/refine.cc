@@ -647,8 +647,8 @@ Check Rounds(Refinement& r, RefineResult& result, std::vector<std::string>& reas
 
 // The final estimate, per station and overall, and (converged) its
 // uncertainty and observability.
-Check Report(const Refinement& r, const CameraModel& camera, const std::vector<std::string>& reasons,
-             double sigma, RefineResult& result) {
+Check ReportRefinement(const Refinement& r, const CameraModel& camera, const std::vector<std::string>& reasons,
+                       double sigma, RefineResult& result) {
   const RefineOptions& options = r.options;
   result.X = r.params.X();
   result.Z = r.params.Z();
@@ -698,7 +698,7 @@ RefineResult RefineCore(CameraSetup setup, const std::vector<Eigen::Vector3d>& p
   if (!check.ok()) return check;
   double sigma = RobustSigma(r.Linearize(false), r.used, r.num_parameters, options.min_pixel_sigma);
   check = Rounds(r, result, reasons, sigma);
-  if (check.ok()) check = Report(r, camera, reasons, sigma, result);
+  if (check.ok()) check = ReportRefinement(r, camera, reasons, sigma, result);
   if (!check.ok()) return check;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -5,18 +5,11 @@
 
 #include <Eigen/Geometry>
 
+#include "axzb/core/random.h"
 #include "axzb/core/so3.h"
 
 namespace axzb {
 namespace {
-
-Eigen::Vector3d RandomUnit(Rng& rng) {
-  Eigen::Vector3d v;
-  do {
-    v = Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
-  } while (v.norm() < 1e-6);
-  return v.normalized();
-}
 
 // Every point in front of the camera and inside the image with the margin.
 bool InView(const CameraModel& camera, const Rigid3& view, const std::vector<Eigen::Vector3d>& points,
@@ -73,7 +66,7 @@ std::vector<Rigid3> StationViews(const SyntheticImagesOptions& o, const Target& 
     // Eye-in-hand, R_Bi^T R_Bj = R_X^T R_Ti R_Tj^T R_X: the views turn about
     // an axis of the camera frame; eye-to-hand, R_X^T R_Ti^T R_Tj R_X: of the
     // target frame.
-    const Eigen::Vector3d axis = RandomUnit(rng);
+    const Eigen::Vector3d axis = UniformUnitVector(rng);
     const Eigen::Matrix3d R0 = views[0].rotation;
     std::vector<Rigid3> turned;
     for (size_t i = 0; i < views.size(); ++i) {
@@ -235,8 +228,8 @@ ImageDataset SyntheticDataset(const SyntheticImages& data, bool with_camera) {
 }
 
 Rigid3 PerturbPose(const Rigid3& pose, double rotation_rad, double translation, Rng& rng) {
-  return Rigid3(pose.rotation * ExpSO3(rotation_rad * RandomUnit(rng)),
-                pose.translation + translation * RandomUnit(rng));
+  return Rigid3(pose.rotation * ExpSO3(rotation_rad * UniformUnitVector(rng)),
+                pose.translation + translation * UniformUnitVector(rng));
 }
 
 }  // namespace axzb

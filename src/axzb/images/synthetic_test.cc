@@ -8,7 +8,7 @@
 namespace axzb {
 namespace {
 
-std::vector<Eigen::Matrix3d> FlangeRotations(const SyntheticImages& s, int first, int last) {
+std::vector<Eigen::Matrix3d> SyntheticFlangeRotations(const SyntheticImages& s, int first, int last) {
   std::vector<Eigen::Matrix3d> r;
   for (int i = first; i < last; ++i) r.push_back(s.stations[i].base_from_flange.rotation);
   return r;
@@ -40,13 +40,13 @@ TEST(SyntheticImages, SharedOrientationsAndPureTranslations) {
     const SyntheticImages s = MakeSyntheticImages(o);
     ASSERT_EQ(s.stations.size(), 12u);
     ExpectConsistent(s);
-    EXPECT_EQ(SummarizeMotion(FlangeRotations(s, 0, 8)).distinct_orientations, 2);
-    EXPECT_GE(SummarizeMotion(FlangeRotations(s, 0, 12)).distinct_orientations, 6);
+    EXPECT_EQ(SummarizeMotion(SyntheticFlangeRotations(s, 0, 8)).distinct_orientations, 2);
+    EXPECT_GE(SummarizeMotion(SyntheticFlangeRotations(s, 0, 12)).distinct_orientations, 6);
     // Stations of one orientation differ by a translation.
     EXPECT_GT((s.stations[0].base_from_flange.translation - s.stations[2].base_from_flange.translation).norm(), 1.0);
     o.motion.shared_stations = 12;
     o.motion.shared_orientations = 1;
-    EXPECT_EQ(SummarizeMotion(FlangeRotations(MakeSyntheticImages(o), 0, 12)).distinct_orientations, 1);
+    EXPECT_EQ(SummarizeMotion(SyntheticFlangeRotations(MakeSyntheticImages(o), 0, 12)).distinct_orientations, 1);
   }
 }
 
@@ -59,7 +59,7 @@ TEST(SyntheticImages, ParallelAxes) {
     const SyntheticImages s = MakeSyntheticImages(o);
     ASSERT_EQ(s.stations.size(), 10u);
     ExpectConsistent(s);
-    const MotionSummary m = SummarizeMotion(FlangeRotations(s, 0, 10));
+    const MotionSummary m = SummarizeMotion(SyntheticFlangeRotations(s, 0, 10));
     EXPECT_LT(m.axis_spread_deg, 1e-6);
     EXPECT_GT(m.max_relative_rotation_deg, 10.0);
   }

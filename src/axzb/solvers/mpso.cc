@@ -182,7 +182,7 @@ double Spread(const std::vector<Eigen::Vector3d>& t) {
   return sum;
 }
 
-StatusOr<Setup> Prepare(const Problem& problem, const MpsoOptions& options) {
+StatusOr<Setup> PrepareSwarm(const Problem& problem, const MpsoOptions& options) {
   Setup s;
   const std::vector<PosePair>& pairs = problem.pairs;
   s.n = static_cast<int>(pairs.size());
@@ -552,7 +552,7 @@ Solution<MpsoSummary> SolveMpso(const Problem& problem, const MpsoOptions& optio
 }
 
 Solution<MpsoSummary> internal::MpsoCore(const Problem& problem, const MpsoOptions& options) {
-  const StatusOr<Setup> prepared = Prepare(problem, options);
+  const StatusOr<Setup> prepared = PrepareSwarm(problem, options);
   if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   const Eigen::Vector3d tx_center(s.center[kTx], s.center[kTx + 1], s.center[kTx + 2]);
@@ -645,7 +645,7 @@ StatusOr<double> MpsoFitness(const Problem& problem, const Rigid3& X, const Rigi
   const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
                                                  options.observability_tolerance_rad);
   if (!check.ok()) return check;
-  const StatusOr<Setup> prepared = Prepare(problem, options);
+  const StatusOr<Setup> prepared = PrepareSwarm(problem, options);
   if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   const Rigid3 X_internal(X.rotation, X.translation / s.L0);
@@ -659,7 +659,7 @@ Solution<MpsoSummary> PolishMpso(const Problem& problem, const Rigid3& X0, const
   const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
                                                  options.observability_tolerance_rad);
   if (!check.ok()) return check;
-  const StatusOr<Setup> prepared = Prepare(problem, options);
+  const StatusOr<Setup> prepared = PrepareSwarm(problem, options);
   if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   Solution<MpsoSummary> result;
