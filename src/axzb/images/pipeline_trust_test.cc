@@ -178,19 +178,18 @@ SyntheticImagesOptions LargeBoardSet(uint64_t seed) {
 
 // Halves of the issue's set: the 6 stations of the shared orientation and
 // 4 others, the camera calibrated from the images. They determine X and Z
-// (5 distinct orientations), but on some of them the robust pose-level
-// start alone (what the pipeline refined before) keeps a consensus of the
-// shared stations and one other, whose motion is about one axis: an error
-// that blamed the motion, or, further on, a wrong start. With several starts
-// ranked by their image cost every half is calibrated, right within its
-// uncertainty.
+// (5 distinct orientations): every half is calibrated, right within its
+// uncertainty. A consensus of the shared stations and one other (motion
+// about one axis) does not determine X and Z; the robust start must not
+// keep it (calibration/robust.h), so on these halves it is a start, not a
+// failure.
 TEST(PipelineTrust, TheIssuesLargeBoardHalvesAreCalibrated) {
   SyntheticImagesOptions o = LargeBoardSet(5);
   o.pixel_sigma = 0.02;
   const SyntheticImages data = MakeSyntheticImages(o);
   ASSERT_EQ(data.stations.size(), 19u);
   Rng rng(5);
-  int robust_alone_failed = 0;
+  int robust_starts = 0;
   for (int trial = 0; trial < 12; ++trial) {
     std::vector<int> others;
     for (int i = 6; i < 19; ++i) others.push_back(i);
@@ -207,10 +206,12 @@ TEST(PipelineTrust, TheIssuesLargeBoardHalvesAreCalibrated) {
     EXPECT_TRUE(r.ok()) << where << ": " << r.message;
     ExpectNoConfidentWrongAnswer(r, data, where);
     for (const PoseStart& s : r.starts) {
-      if (s.method == "ml (robust)" && !s.ok) ++robust_alone_failed;
+      if (s.method != "ml (robust)") continue;
+      ++robust_starts;
+      EXPECT_TRUE(s.ok) << where << ": " << s.message;
     }
   }
-  EXPECT_GT(robust_alone_failed, 0) << "the halves no longer exercise a failing robust start";
+  EXPECT_EQ(robust_starts, 5) << "a robust start on every half";
 }
 
 // The issue's mechanism, reproduced on the refinement: a pose-level start
