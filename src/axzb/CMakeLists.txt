@@ -54,7 +54,7 @@ add_library(axzb_images ${AXZB_IMAGES_SOURCES})
 add_library(axzb::images ALIAS axzb_images)
 set_target_properties(axzb_images PROPERTIES EXPORT_NAME images)
 target_include_directories(axzb_images PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(axzb_images PUBLIC axzb ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
+target_link_libraries(axzb_images PUBLIC axzb axzb_simulation ${AXZB_OPENCV_LIBS} PRIVATE Ceres::ceres Threads::Threads)
 
 axzb_layer_sources(AXZB_CANDIDATES_SOURCES candidates)
 add_library(axzb_candidates ${AXZB_CANDIDATES_SOURCES})
