@@ -18,9 +18,12 @@
 #include "axzb/simulation/field.h"
 #include "axzb/simulation/outliers.h"
 #include "axzb/solvers/ml.h"
+#include "test_util.h"
 
 namespace axzb {
 namespace {
+
+using testing::TranslationError;
 
 // The largest error of the 12 parameters in units of their standard
 // deviations (the result's uncertainty); infinity without one.
