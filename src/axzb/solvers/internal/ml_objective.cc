@@ -242,7 +242,8 @@ MlMinimization MinimizeMlObjective(const std::vector<MlTerm>& terms, const MlRho
     out.converged = out.decrement <= kMlDecrementTolerance * (1.0 + objective);
     // Converged; iterate on to rounding (cheap Gauss-Newton steps) so that
     // the answer does not depend on the start, the pair order or the unit.
-    if (out.decrement <= 1e-24 * (1.0 + objective)) break;
+    const double rounding = 1e-24 * (1.0 + objective);
+    if (out.decrement <= rounding) break;
     if (out.iterations >= max_iterations) break;
     const Eigen::VectorXd diagonal = H.diagonal().cwiseMax(1e-12 * H.diagonal().maxCoeff());
     bool accepted = false;
@@ -254,6 +255,9 @@ MlMinimization MinimizeMlObjective(const std::vector<MlTerm>& terms, const MlRho
         lambda *= 5.0;
         continue;
       }
+      // Converged, a damped step whose predicted decrease is below rounding
+      // ends the polishing (larger damping only shrinks it further).
+      if (out.converged && -(g.dot(delta) + 0.5 * delta.dot(H * delta)) <= rounding) break;
       MlState trial = out.state;
       trial.unknowns = Step(out.state.unknowns, delta);
       std::vector<WhitenedTerm> trial_whitened;
