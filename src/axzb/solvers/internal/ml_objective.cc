@@ -69,18 +69,29 @@ TermModel ModelOf(const MlTerm& term, const Rigid3& X, const Rigid3& Z, const Ri
   return m;
 }
 
-// L^-1 for S = L L^T by forward substitution (Eigen's triangular solve with
-// a matrix right-hand side takes its dynamic-size path).
+// L^-1 for S = L L^T: the Cholesky factor and its inverse by forward
+// substitution, at fixed size (Eigen's LLT and triangular solves take
+// general loops for a 6x6).
 Matrix6d InverseCholeskyFactor(const Matrix6d& S) {
-  const Eigen::LLT<Matrix6d> llt(S);
-  const Matrix6d L = llt.matrixL();
+  double L[6][6] = {};
+  for (int j = 0; j < 6; ++j) {
+    double d = S(j, j);
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    L[j][j] = std::sqrt(d);
+    const double inverse = 1.0 / L[j][j];
+    for (int i = j + 1; i < 6; ++i) {
+      double sum = S(i, j);
+      for (int k = 0; k < j; ++k) sum -= L[i][k] * L[j][k];
+      L[i][j] = sum * inverse;
+    }
+  }
   Matrix6d W = Matrix6d::Zero();
   for (int j = 0; j < 6; ++j) {
-    W(j, j) = 1.0 / L(j, j);
+    W(j, j) = 1.0 / L[j][j];
     for (int i = j + 1; i < 6; ++i) {
       double sum = 0.0;
-      for (int k = j; k < i; ++k) sum += L(i, k) * W(k, j);
-      W(i, j) = -sum / L(i, i);
+      for (int k = j; k < i; ++k) sum += L[i][k] * W(k, j);
+      W(i, j) = -sum / L[i][i];
     }
   }
   return W;
