@@ -62,7 +62,8 @@ TermModel ModelOf(const MlTerm& term, const Rigid3& X, const Rigid3& Z, const Ri
   if (!term.noisy_b) return m;
   m.r_B = NuisanceResidual(B_hat, term.pair.B);
   m.JrB_inverse.topLeftCorner<3, 3>() = RightJacobianSO3(m.r_B.head<3>());
-  m.K = m.lin.b_jacobian * m.JrB_inverse;
+  m.K = m.lin.b_jacobian;
+  m.K.leftCols<3>() = m.lin.b_jacobian.leftCols<3>() * m.JrB_inverse.topLeftCorner<3, 3>();
   m.e_prime = m.lin.residual - m.K * m.r_B;
   const Matrix6d KD = m.K * Variances(term.noise.B).asDiagonal();
   m.S.noalias() += KD.lazyProduct(m.K.transpose());
@@ -74,24 +75,25 @@ TermModel ModelOf(const MlTerm& term, const Rigid3& X, const Rigid3& Z, const Ri
 // general loops for a 6x6).
 Matrix6d InverseCholeskyFactor(const Matrix6d& S) {
   double L[6][6] = {};
+  double inverse_diagonal[6];
   for (int j = 0; j < 6; ++j) {
     double d = S(j, j);
     for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
     L[j][j] = std::sqrt(d);
-    const double inverse = 1.0 / L[j][j];
+    inverse_diagonal[j] = 1.0 / L[j][j];
     for (int i = j + 1; i < 6; ++i) {
       double sum = S(i, j);
       for (int k = 0; k < j; ++k) sum -= L[i][k] * L[j][k];
-      L[i][j] = sum * inverse;
+      L[i][j] = sum * inverse_diagonal[j];
     }
   }
   Matrix6d W = Matrix6d::Zero();
   for (int j = 0; j < 6; ++j) {
-    W(j, j) = 1.0 / L[j][j];
+    W(j, j) = inverse_diagonal[j];
     for (int i = j + 1; i < 6; ++i) {
       double sum = 0.0;
       for (int k = j; k < i; ++k) sum += L[i][k] * W(k, j);
-      W(i, j) = -sum / L[i][i];
+      W(i, j) = -sum * inverse_diagonal[i];
     }
   }
   return W;
@@ -117,7 +119,8 @@ WhitenedTerm SettleTerm(const MlTerm& term, const Rigid3& X, const Rigid3& Z, Ri
   for (int iteration = 0; iteration < max_steps; ++iteration) {
     // r_B <- -Sigma_B K^T S^-1 e', S^-1 = W^T W.
     const Vector6d u = -var_b.cwiseProduct(m.K.transpose() * (W.transpose() * (W * m.e_prime)));
-    const Vector6d step = m.JrB_inverse * (u - m.r_B);
+    Vector6d step = u - m.r_B;
+    step.head<3>() = m.JrB_inverse.topLeftCorner<3, 3>() * step.head<3>().eval();
     if (!step.allFinite()) break;
     *B_hat = Retract(*B_hat, step);
     if (step.cwiseProduct(inverse_sd_b).norm() < 1e-9) break;
