@@ -24,8 +24,9 @@
 // OpenCV's integer id. Other keys are ignored. Errors name the file and the
 // JSON path ("manifest.json: stations[4].robot[1][2]: must be a number").
 //
-// (A manifest of several cameras and targets, "cameras" and "targets" by
-// name and "stations[].images" by camera, extends this reader and writer.)
+// One camera and one target per manifest: the keys of a manifest of
+// several cameras and targets ("cameras", "targets", "stations[].images"
+// by camera) are not read.
 #ifndef AXZB_APP_IMAGE_MANIFEST_H_
 #define AXZB_APP_IMAGE_MANIFEST_H_
 
