@@ -133,6 +133,10 @@ Reference ReferenceOf(const Problem& used, const CalibrationResult& result, cons
 // judged at the maximum-likelihood estimate when there is one.
 Check RequireDetermined(const Problem& used, const Reference& ref, const CalibrationResult& result,
                         const Diagnostics& diagnostics, const CalibrateOptions& options) {
+  // Three pairs without a noise model: the residuals do not tell the noise
+  // (a fit can put all of it on the rotations), so the information cannot
+  // judge; Calibrate warns instead.
+  if (!GivenNoise(used) && used.pairs.size() <= 3) return Check::Ok();
   const Check check = ref.ok ? CheckDetermined(used.pairs, ref.X, ref.Z, ref.noise, options.diagnostics.limits)
                              : CheckDetermined(used.pairs, result.X, result.Z, diagnostics.noise,
                                                options.diagnostics.limits);
@@ -207,6 +211,12 @@ CalibrationReport Calibrate(const Problem& problem, const CalibrateOptions& opti
   report.diagnostics = internal::DiagnosticsCore(prepared, result.X, result.Z, diagnostics);
   result.warnings.insert(result.warnings.end(), report.diagnostics.warnings.begin(),
                          report.diagnostics.warnings.end());
+  if (!GivenNoise(used) && used.pairs.size() <= 3) {
+    result.warnings.push_back(
+        "3 pairs without a noise model: the residuals cannot tell the noise apart from the fit, so the "
+        "uncertainty and whether X and Z are determined are not judged; give a noise model or use 4 "
+        "or more stations");
+  }
   if (const Check determined = RequireDetermined(used, reference, result, report.diagnostics, options);
       !determined.ok()) {
     result = determined;

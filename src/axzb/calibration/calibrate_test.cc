@@ -128,6 +128,23 @@ TEST(Calibrate, AMethodFarFromMlWarnsAndNamesMl) {
   EXPECT_FALSE(warns(Calibrate(sim.problem)));
 }
 
+// Three stations without a noise model: solved, with a warning that the
+// noise (and so the uncertainty) cannot be judged from the residuals.
+TEST(Calibrate, ThreeStationsWithoutANoiseModelAreSolvedWithAWarning) {
+  Simulation sim = PaperData(3, NoiseCase::kOnBoth, 2);
+  sim.problem.noise.reset();
+  for (Method m : {Method::kMl, Method::kKronecker}) {
+    CalibrateOptions o;
+    o.method = m;
+    const CalibrationReport r = Calibrate(sim.problem, o);
+    ASSERT_TRUE(r.result.ok()) << MethodToString(m) << ": " << r.result.message;
+    EXPECT_LT(RotationErrorDeg(r.result.X, sim.X_true), 5.0) << MethodToString(m);
+    bool warned = false;
+    for (const std::string& w : r.result.warnings) warned |= w.find("3 pairs without a noise model") != std::string::npos;
+    EXPECT_TRUE(warned) << MethodToString(m);
+  }
+}
+
 // Repeating the solve (for timing) changes nothing in the result.
 TEST(Calibrate, RepeatGivesTheSameResult) {
   const Problem problem = PaperData(10, NoiseCase::kOnA).problem;
