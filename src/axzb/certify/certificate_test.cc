@@ -37,23 +37,7 @@ namespace {
 // A hard instance: the paper's robot, 3-12 stations, Gaussian rotation
 // noise up to 40 degrees (on A, or on A and B), 1 mm translation noise;
 // every third one in metres instead of millimetres.
-Problem HardInstance(uint64_t seed) {
-  std::mt19937 rng(static_cast<unsigned>(seed));
-  SimulationOptions o;
-  o.num_stations = 3 + static_cast<int>(seed % 10);
-  o.noise_case = seed % 4 == 0 ? NoiseCase::kOnBoth : NoiseCase::kOnA;
-  o.distribution = NoiseDistribution::kGaussian;
-  o.rotation_sigma_deg = std::uniform_real_distribution<double>(1.0, 40.0)(rng);
-  o.translation_sigma = 1.0;
-  o.seed = 1000 + seed;
-  Problem problem = Simulate(o).problem;
-  if (seed % 3 == 2) {
-    problem.pairs = ScaleTranslations(problem.pairs, 1e-3);
-    problem.noise->A.translation *= 1e-3;
-    problem.noise->B.translation *= 1e-3;
-  }
-  return problem;
-}
+Problem HardInstance(uint64_t seed) { return SimulateHardInstance(seed, 1000); }
 
 Eigen::Matrix3d RandomRotation(std::mt19937* rng) {
   std::normal_distribution<double> normal;

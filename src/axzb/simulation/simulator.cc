@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <random>
 
 #include <Eigen/Geometry>
 
@@ -169,6 +170,24 @@ std::vector<Rigid3> RandomFlangePoses(int count, uint64_t seed, const Eigen::Vec
     poses.emplace_back(q.normalized().toRotationMatrix(), t);
   }
   return poses;
+}
+
+Problem SimulateHardInstance(uint64_t seed, uint64_t seed_base) {
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  SimulationOptions o;
+  o.num_stations = 3 + static_cast<int>(seed % 10);
+  o.noise_case = seed % 4 == 0 ? NoiseCase::kOnBoth : NoiseCase::kOnA;
+  o.distribution = NoiseDistribution::kGaussian;
+  o.rotation_sigma_deg = std::uniform_real_distribution<double>(1.0, 40.0)(rng);
+  o.translation_sigma = 1.0;
+  o.seed = seed_base + seed;
+  Problem problem = Simulate(o).problem;
+  if (seed % 3 == 2) {
+    problem.pairs = ScaleTranslations(problem.pairs, 1e-3);
+    problem.noise->A.translation *= 1e-3;
+    problem.noise->B.translation *= 1e-3;
+  }
+  return problem;
 }
 
 }  // namespace axzb

@@ -75,6 +75,14 @@ struct Simulation {
 // Requires options.IsValid(); aborts otherwise (a programmer error).
 Simulation Simulate(const SimulationOptions& options);
 
+// A hard instance for the certificate's tests and benchmark: the paper's
+// robot, 3 + seed % 10 stations, Gaussian rotation noise of a deviation
+// drawn uniformly in [1, 40] deg (on A; on A and B for every fourth seed),
+// 1 mm translation noise; every third seed in metres instead of
+// millimetres. Simulate's seed is seed_base + seed (the benchmark uses other
+// instances than the tests).
+Problem SimulateHardInstance(uint64_t seed, uint64_t seed_base);
+
 // The same for given flange poses instead of joint samples (other robots,
 // planned stations, random poses): B_i = base_from_flange[i] before noise,
 // A_i = Z B_i X^-1, then the noise of options (its robot, num_stations are
