@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
 
 #include "axzb/core/so3.h"
 #include "axzb/model/noise.h"
@@ -171,6 +172,89 @@ void Normal(const std::vector<MlTerm>& terms, const std::vector<WhitenedTerm>& w
   }
 }
 
+// The offset of an unknown's (w, v) in the layout of MlInformation.
+int OffsetOf(bool x_side, int k, int num_x) { return 6 * (x_side ? k : num_x + k); }
+
+// A tie whitened by its spread: r = Sigma^-1/2 d and the derivatives.
+struct WhitenedTie {
+  Vector6d r;
+  Matrix6d G_member, G_center;
+};
+
+WhitenedTie WhitenTie(const MlTie& tie, const MlUnknowns& u) {
+  const MlTieLinearization lin = LinearizeTie(tie, u);
+  const Vector6d inverse_sd = Variances(tie.spread).cwiseSqrt().cwiseInverse();
+  return {inverse_sd.cwiseProduct(lin.deviation), inverse_sd.asDiagonal() * lin.d_member,
+          inverse_sd.asDiagonal() * lin.d_center};
+}
+
+// 1/2 sum of the ties' d^T Sigma^-1 d.
+double TiesObjective(const std::vector<MlTie>& ties, const MlUnknowns& u) {
+  double sum = 0.0;
+  for (const MlTie& tie : ties) sum += WhitenTie(tie, u).r.squaredNorm();
+  return 0.5 * sum;
+}
+
+// The ties' terms of the normal equations (prior: no loss weight).
+void NormalOfTies(const std::vector<MlTie>& ties, const MlUnknowns& u, Eigen::MatrixXd* H,
+                  Eigen::VectorXd* g) {
+  const int num_x = static_cast<int>(u.X.size());
+  for (const MlTie& tie : ties) {
+    const WhitenedTie w = WhitenTie(tie, u);
+    const int at[2] = {OffsetOf(tie.x_side, tie.member, num_x), OffsetOf(tie.x_side, tie.center, num_x)};
+    const Matrix6d* G[2] = {&w.G_member, &w.G_center};
+    for (int a = 0; a < 2; ++a) {
+      g->segment<6>(at[a]) += G[a]->transpose() * w.r;
+      for (int b = 0; b < 2; ++b) H->block<6, 6>(at[a], at[b]) += G[a]->transpose() * *G[b];
+    }
+  }
+}
+
+// The normal equations of one iteration, H x = b and the damped
+// (H + lambda diag(d)) x = b: dense LDL^T with pivoting, or with ties
+// simplicial sparse LDL^T (header), its ordering and pattern analysed once
+// for every damping. A solution is not finite when the matrix cannot be
+// factored.
+class NormalSystem {
+ public:
+  NormalSystem(const Eigen::MatrixXd& H, bool sparse) : H_(H), sparse_(sparse) {
+    if (!sparse_) return;
+    Hs_ = H.sparseView();
+    ldlt_.analyzePattern(Hs_);
+  }
+
+  Eigen::VectorXd Solve(const Eigen::VectorXd& b) {
+    if (!sparse_) return H_.ldlt().solve(b);
+    return Factored(Hs_, b);
+  }
+
+  Eigen::VectorXd SolveDamped(const Eigen::VectorXd& b, double lambda, const Eigen::VectorXd& d) {
+    if (!sparse_) {
+      Eigen::MatrixXd damped = H_;
+      damped.diagonal() += lambda * d;
+      return damped.ldlt().solve(b);
+    }
+    Eigen::SparseMatrix<double> damped = Hs_;
+    for (int i = 0; i < damped.rows(); ++i) damped.coeffRef(i, i) += lambda * d(i);
+    return Factored(damped, b);
+  }
+
+  // x^T H x.
+  double Quadratic(const Eigen::VectorXd& x) const { return sparse_ ? x.dot(Hs_ * x) : x.dot(H_ * x); }
+
+ private:
+  Eigen::VectorXd Factored(const Eigen::SparseMatrix<double>& M, const Eigen::VectorXd& b) {
+    ldlt_.factorize(M);
+    if (ldlt_.info() != Eigen::Success) return Eigen::VectorXd::Constant(b.size(), NAN);
+    return ldlt_.solve(b);
+  }
+
+  const Eigen::MatrixXd& H_;
+  const bool sparse_;
+  Eigen::SparseMatrix<double> Hs_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+};
+
 MlUnknowns Step(const MlUnknowns& u, const Eigen::VectorXd& delta) {
   MlUnknowns out = u;
   const int num_x = static_cast<int>(u.X.size());
@@ -182,6 +266,21 @@ MlUnknowns Step(const MlUnknowns& u, const Eigen::VectorXd& delta) {
 }
 
 }  // namespace
+
+MlTieLinearization LinearizeTie(const MlTie& tie, const MlUnknowns& unknowns) {
+  const std::vector<Rigid3>& side = tie.x_side ? unknowns.X : unknowns.Z;
+  const Rigid3& center = side[tie.center];
+  const Rigid3& member = side[tie.member];
+  MlTieLinearization lin;
+  lin.deviation.head<3>() = LogSO3(center.rotation.transpose() * member.rotation);
+  lin.deviation.tail<3>() = member.translation - center.translation;
+  const Eigen::Matrix3d inverse_jr = InverseRightJacobianSO3(lin.deviation.head<3>());
+  lin.d_member.setIdentity();
+  lin.d_member.topLeftCorner<3, 3>() = inverse_jr;
+  lin.d_center = -Matrix6d::Identity();
+  lin.d_center.topLeftCorner<3, 3>() = -inverse_jr.transpose();
+  return lin;
+}
 
 double MlRho::Value(double s) const {
   const double a2 = scale * scale;
@@ -231,13 +330,15 @@ double ProfileObjective(const std::vector<MlTerm>& terms, const MlRho& rho, MlSt
 }
 
 MlMinimization MinimizeMlObjective(const std::vector<MlTerm>& terms, const MlRho& rho,
-                                   MlState start, int max_iterations) {
+                                   MlState start, int max_iterations, const std::vector<MlTie>& ties,
+                                   bool polish) {
   const int num_x = static_cast<int>(start.unknowns.X.size());
   const int p = 6 * NumUnknowns(start);
+  const bool sparse = !ties.empty();
   MlMinimization out;
   out.state = std::move(start);
   std::vector<WhitenedTerm> whitened;
-  double objective = Settle(terms, rho, &out.state, &whitened);
+  double objective = Settle(terms, rho, &out.state, &whitened) + TiesObjective(ties, out.state.unknowns);
   out.start_objective = objective;
 
   double length2 = 0.0;
@@ -250,32 +351,32 @@ MlMinimization MinimizeMlObjective(const std::vector<MlTerm>& terms, const MlRho
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, p);
     Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
     Normal(terms, whitened, rho, num_x, false, &H, &g);
-    const Eigen::LDLT<Eigen::MatrixXd> newton(H);
-    const Eigen::VectorXd newton_step = newton.solve(g);
+    NormalOfTies(ties, out.state.unknowns, &H, &g);
+    NormalSystem normal(H, sparse);
+    const Eigen::VectorXd newton_step = normal.Solve(g);
     out.decrement = newton_step.allFinite() ? 0.5 * std::max(0.0, g.dot(newton_step)) : INFINITY;
     out.converged = out.decrement <= kMlDecrementTolerance * (1.0 + objective);
     // Converged; iterate on to rounding (cheap Gauss-Newton steps) so that
     // the answer does not depend on the start, the pair order or the unit.
     const double rounding = 1e-24 * (1.0 + objective);
-    if (out.decrement <= rounding) break;
+    if (out.decrement <= rounding || (out.converged && !polish)) break;
     if (out.iterations >= max_iterations) break;
     const Eigen::VectorXd diagonal = H.diagonal().cwiseMax(1e-12 * H.diagonal().maxCoeff());
     bool accepted = false;
     while (lambda < 1e12) {
-      Eigen::MatrixXd damped = H;
-      damped.diagonal() += lambda * diagonal;
-      const Eigen::VectorXd delta = -damped.ldlt().solve(g);
+      const Eigen::VectorXd delta = -normal.SolveDamped(g, lambda, diagonal);
       if (!delta.allFinite()) {
         lambda *= 5.0;
         continue;
       }
       // Converged, a damped step whose predicted decrease is below rounding
       // ends the polishing (larger damping only shrinks it further).
-      if (out.converged && -(g.dot(delta) + 0.5 * delta.dot(H * delta)) <= rounding) break;
+      if (out.converged && -(g.dot(delta) + 0.5 * normal.Quadratic(delta)) <= rounding) break;
       MlState trial = out.state;
       trial.unknowns = Step(out.state.unknowns, delta);
       std::vector<WhitenedTerm> trial_whitened;
-      const double trial_objective = Settle(terms, rho, &trial, &trial_whitened);
+      const double trial_objective =
+          Settle(terms, rho, &trial, &trial_whitened) + TiesObjective(ties, trial.unknowns);
       if (std::isfinite(trial_objective) && trial_objective < objective) {
         out.state = std::move(trial);
         whitened = std::move(trial_whitened);
@@ -315,7 +416,8 @@ MlUnknowns GaussNewtonLanding(const std::vector<MlTerm>& terms, const MlRho& rho
   return Step(start.unknowns, delta);
 }
 
-Eigen::MatrixXd MlInformation(const std::vector<MlTerm>& terms, const MlState& state) {
+Eigen::MatrixXd MlInformation(const std::vector<MlTerm>& terms, const MlState& state,
+                              const std::vector<MlTie>& ties) {
   const int p = 6 * NumUnknowns(state);
   MlState settled = state;
   std::vector<WhitenedTerm> whitened;
@@ -323,6 +425,7 @@ Eigen::MatrixXd MlInformation(const std::vector<MlTerm>& terms, const MlState& s
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, p);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
   Normal(terms, whitened, MlRho(), static_cast<int>(state.unknowns.X.size()), true, &H, &g);
+  NormalOfTies(ties, state.unknowns, &H, &g);
   return H;
 }
 

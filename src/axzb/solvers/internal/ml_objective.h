@@ -19,6 +19,18 @@
 // Without noise on B, B^_m = B_m and S = Sigma_A. A robust loss rho (ml.h)
 // applies to each s_m; the objective is 1/2 sum_m rho(s_m).
 //
+// Ties (partial pooling, calibration/labelled.h): a tie makes one unknown,
+// the member T_m, a Gaussian deviate of another of the same side, the
+// centre T_c, in the perturbation convention of the noise model:
+//     T_m = T_c (+) d,  d = (Log(R_c^T R_m), t_m - t_c) ~ N(0, diag(sr^2 I, st^2 I)),
+// which adds 1/2 d^T Sigma^-1 d to the objective (the negative log of the
+// prior; the robust loss applies to the measurements only). Its derivatives
+// for right perturbations of the member and of the centre are
+//     d d / d(w_m, v_m) = diag(Jr^-1(d_w), I),  d d / d(w_c, v_c) = -diag(Jr^-1(d_w)^T, I)
+// (Jr^-1(w)^T = Jl^-1(w), so3.h). With ties the normal equations, sparse
+// when each member is tied to one centre and measured only with its own
+// pair, are factored sparsely (simplicial LDL^T, AMD ordering).
+//
 // Minimization: Levenberg-Marquardt on the unknowns (right perturbations
 // (w, v) of each X and Z, docs/formats.md) over that profile, the normal
 // equations sum_m rho'(s_m) J^T S^-1 J (iteratively reweighted with a
@@ -38,6 +50,7 @@
 
 #include "axzb/core/problem.h"
 #include "axzb/core/rigid3.h"
+#include "axzb/model/residual.h"
 #include "axzb/solvers/ml.h"
 
 namespace axzb::internal {
@@ -58,6 +71,23 @@ struct MlTerm {
 struct MlUnknowns {
   std::vector<Rigid3> X, Z;
 };
+
+// A tie (header): unknowns[center] and unknowns[member] of X (x_side) or
+// of Z, the deviation's per-axis deviations (both > 0).
+struct MlTie {
+  bool x_side = true;
+  int center = 0;
+  int member = 0;
+  NoiseLevel spread;
+};
+
+// d of a tie and its derivatives (header).
+struct MlTieLinearization {
+  Vector6d deviation;
+  Matrix6d d_member;
+  Matrix6d d_center;
+};
+MlTieLinearization LinearizeTie(const MlTie& tie, const MlUnknowns& unknowns);
 
 // The unknowns and, per term, the current B^_m.
 struct MlState {
@@ -94,16 +124,22 @@ struct MlMinimization {
   double decrement = 0.0;  // g^T H^-1 g / 2 at the end
 };
 
+// The objective includes the ties' terms when `ties` is not empty. Without
+// `polish`, it stops once converged instead of iterating on to rounding (an
+// intermediate solve whose answer is refined later).
 MlMinimization MinimizeMlObjective(const std::vector<MlTerm>& terms, const MlRho& rho,
-                                   MlState start, int max_iterations);
+                                   MlState start, int max_iterations,
+                                   const std::vector<MlTie>& ties = {}, bool polish = true);
 
 // Where one full Gauss-Newton step from `start` lands, on the first-order
 // linearization at its B^ (not settled: a cheap probe of the basin).
 MlUnknowns GaussNewtonLanding(const std::vector<MlTerm>& terms, const MlRho& rho, MlState start);
 
 // sum_m J_m^T S_m^-1 J_m at the state (every term weighted 1), parameters
-// (w_X0, v_X0, ..., w_Z0, v_Z0, ...): the information of the unknowns.
-Eigen::MatrixXd MlInformation(const std::vector<MlTerm>& terms, const MlState& state);
+// (w_X0, v_X0, ..., w_Z0, v_Z0, ...): the information of the unknowns; with
+// ties, plus each tie's D^T Sigma^-1 D (the prior's information).
+Eigen::MatrixXd MlInformation(const std::vector<MlTerm>& terms, const MlState& state,
+                              const std::vector<MlTie>& ties = {});
 
 }  // namespace axzb::internal
 
