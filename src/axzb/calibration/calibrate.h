@@ -79,8 +79,10 @@ struct CalibrateOptions {
   // Certify the global optimality of the chordal cost (step 8).
   bool certify = false;
   CertifyOptions certify_options;
-  // Labelled problems (labelled.h): one X per X label and one Z per Z label
-  // bind every measurement exactly (no partial pooling).
+  // Labelled problems (labelled.h): the strict model, one X per X label and
+  // one Z per Z label binding every measurement exactly; false: partial
+  // pooling, each camera-target pair's own X and Z deviating from the
+  // shared ones by a spread the data estimate.
   bool rigid_cell = false;
   // Who called: messages name options in the caller's words (option_names.h).
   Caller caller = Caller::kCpp;

@@ -113,12 +113,30 @@ Check CheckUnknowns(const Prepared& p) {
   return Check::Ok();
 }
 
+// Which X and Z of the unknowns each measurement uses, indices into
+// MlUnknowns::X and ::Z: its labels' (the strict model), or its pair's own
+// (partial pooling).
+struct Assignment {
+  std::vector<int> x, z;  // per measurement
+};
+
+Assignment SharedAssignment(const Prepared& p) {
+  Assignment a;
+  for (const LabelledPair& pair : p.problem.pairs) {
+    a.x.push_back(pair.x);
+    a.z.push_back(pair.z);
+  }
+  return a;
+}
+
 // --------------------------------------------------------------- noise ---
 
 // Each measurement's noise model: its labels' or the default; without any,
-// estimated per camera-target pair from the residuals at (X, Z) (the
-// component's pooled estimate for pairs of fewer than 4 measurements).
-std::vector<NoiseModel> NoiseModels(const Prepared& p, const MlUnknowns& u, bool* estimated) {
+// estimated per camera-target pair from the residuals at the X and Z that
+// `at` assigns it (the estimate over every measurement for pairs of fewer
+// than 4 measurements).
+std::vector<NoiseModel> NoiseModels(const Prepared& p, const MlUnknowns& u, const Assignment& at,
+                                    bool* estimated) {
   const size_t M = p.problem.pairs.size();
   std::vector<NoiseModel> models(M);
   *estimated = false;
@@ -141,7 +159,7 @@ std::vector<NoiseModel> NoiseModels(const Prepared& p, const MlUnknowns& u, bool
   double rot2 = 0.0, trans2 = 0.0;
   for (size_t m = 0; m < M; ++m) {
     const LabelledPair& pair = p.problem.pairs[m];
-    const Vector6d e = PairError({pair.A, pair.B}, u.X[pair.x], u.Z[pair.z]);
+    const Vector6d e = PairError({pair.A, pair.B}, u.X[at.x[m]], u.Z[at.z[m]]);
     rot2 += e.head<3>().squaredNorm();
     trans2 += e.tail<3>().squaredNorm();
   }
@@ -154,7 +172,7 @@ std::vector<NoiseModel> NoiseModels(const Prepared& p, const MlUnknowns& u, bool
     if (members.size() >= 4) {
       std::vector<PosePair> pairs;
       for (size_t m : members) pairs.push_back({p.problem.pairs[m].A, p.problem.pairs[m].B});
-      model = EstimateNoise(pairs, u.X[edge.first], u.Z[edge.second]);
+      model = EstimateNoise(pairs, u.X[at.x[members[0]]], u.Z[at.z[members[0]]]);
       model.A.rotation_rad = std::hypot(model.A.rotation_rad, model.B.rotation_rad);
       model.B = NoiseLevel{};
     }
@@ -166,7 +184,7 @@ std::vector<NoiseModel> NoiseModels(const Prepared& p, const MlUnknowns& u, bool
   return models;
 }
 
-std::vector<MlTerm> TermsOf(const Prepared& p, const std::vector<NoiseModel>& models) {
+std::vector<MlTerm> TermsOf(const Prepared& p, const std::vector<NoiseModel>& models, const Assignment& at) {
   std::vector<PosePair> all;
   for (const LabelledPair& pair : p.problem.pairs) all.push_back({pair.A, pair.B});
   const double length = CharacteristicLength(all);
@@ -175,8 +193,8 @@ std::vector<MlTerm> TermsOf(const Prepared& p, const std::vector<NoiseModel>& mo
     const LabelledPair& pair = p.problem.pairs[m];
     const NoiseModel& model = models[m];
     terms.push_back({{pair.A, pair.B},
-                     pair.x,
-                     pair.z,
+                     at.x[m],
+                     at.z[m],
                      FloorNoise(model, length),
                      model.B.rotation_rad > 0.0 || model.B.translation > 0.0});
   }
@@ -269,9 +287,10 @@ struct JointFit {
 
 JointFit Minimize(const Prepared& p, const MlUnknowns& start, const CalibrateOptions& options) {
   const MlOptions& ml = options.solver.ml;
+  const Assignment at = SharedAssignment(p);
   JointFit fit;
-  fit.models = NoiseModels(p, start, &fit.noise_estimated);
-  std::vector<MlTerm> terms = TermsOf(p, fit.models);
+  fit.models = NoiseModels(p, start, at, &fit.noise_estimated);
+  std::vector<MlTerm> terms = TermsOf(p, fit.models, at);
   fit.state = internal::StartState(terms, start);
   const int rounds = fit.noise_estimated ? ml.max_noise_rounds : 1;
   internal::MlRho rho;
@@ -282,7 +301,7 @@ JointFit Minimize(const Prepared& p, const MlUnknowns& start, const CalibrateOpt
     fit.state = fit.minimization.state;
     if (!fit.noise_estimated) break;
     bool estimated = false;
-    const std::vector<NoiseModel> next = NoiseModels(p, fit.state.unknowns, &estimated);
+    const std::vector<NoiseModel> next = NoiseModels(p, fit.state.unknowns, at, &estimated);
     double change = 0.0;
     for (size_t m = 0; m < next.size(); ++m) {
       change = std::max({change,
@@ -290,7 +309,7 @@ JointFit Minimize(const Prepared& p, const MlUnknowns& start, const CalibrateOpt
                          std::abs(next[m].A.translation / fit.models[m].A.translation - 1.0)});
     }
     fit.models = next;
-    terms = TermsOf(p, fit.models);
+    terms = TermsOf(p, fit.models, at);
     if (!(change > 1e-6)) break;
   }
   return fit;
@@ -308,7 +327,7 @@ LabelledCalibrationReport Report(const Prepared& p, const MeasurementGraph& grap
     const LabelledPair& pair = p.problem.pairs[m];
     report.residuals.push_back(PairResiduals({PosePair{pair.A, pair.B}}, report.X[pair.x], report.Z[pair.z])[0]);
   }
-  const Eigen::MatrixXd F = internal::MlInformation(TermsOf(p, fit.models), fit.state);
+  const Eigen::MatrixXd F = internal::MlInformation(TermsOf(p, fit.models, SharedAssignment(p)), fit.state);
   const int K = p.num_x + p.num_z;
   const InformationInverse<Eigen::Dynamic> inverse = InvertInformation<Eigen::Dynamic>(F);
   // Observability, unknown by unknown, on its marginal (every other unknown
@@ -356,6 +375,347 @@ LabelledCalibrationReport Report(const Prepared& p, const MeasurementGraph& grap
   return report;
 }
 
+// ------------------------------------------------------------- pooling ---
+
+constexpr int kMaxPoolingRounds = 60;
+
+// The unknowns of the pooled model (header): MlUnknowns::X holds the shared
+// X_0..X_{Kx-1}, then the own X_e of every camera-target pair e (graph.edges
+// order) whose X label is in two pairs or more; a pair whose X label is in
+// no other pair uses the shared X (its deviation cannot be told apart from
+// it). Likewise Z. One tie per own unknown, to its label's shared one.
+struct PooledLayout {
+  Assignment at;
+  int num_x = 0, num_z = 0;                // sizes of MlUnknowns::X, ::Z
+  std::vector<int> x_of_edge, z_of_edge;   // per edge, into MlUnknowns::X, ::Z
+  std::vector<internal::MlTie> ties;       // spreads set per round
+  std::vector<int> tie_edge;               // per tie
+};
+
+PooledLayout LayoutOf(const Prepared& p, const MeasurementGraph& graph) {
+  PooledLayout layout;
+  std::vector<int> x_pairs(p.num_x, 0), z_pairs(p.num_z, 0);
+  for (const GraphEdge& edge : graph.edges) {
+    ++x_pairs[edge.x];
+    ++z_pairs[edge.z];
+  }
+  layout.num_x = p.num_x;
+  layout.num_z = p.num_z;
+  std::map<std::pair<int, int>, int> edge_index;
+  for (size_t e = 0; e < graph.edges.size(); ++e) {
+    const GraphEdge& edge = graph.edges[e];
+    edge_index[{edge.x, edge.z}] = static_cast<int>(e);
+    layout.x_of_edge.push_back(x_pairs[edge.x] > 1 ? layout.num_x++ : edge.x);
+    layout.z_of_edge.push_back(z_pairs[edge.z] > 1 ? layout.num_z++ : edge.z);
+    if (x_pairs[edge.x] > 1) {
+      layout.ties.push_back({true, edge.x, layout.x_of_edge.back(), {}});
+      layout.tie_edge.push_back(static_cast<int>(e));
+    }
+    if (z_pairs[edge.z] > 1) {
+      layout.ties.push_back({false, edge.z, layout.z_of_edge.back(), {}});
+      layout.tie_edge.push_back(static_cast<int>(e));
+    }
+  }
+  for (const LabelledPair& pair : p.problem.pairs) {
+    const int e = edge_index.at({pair.x, pair.z});
+    layout.at.x.push_back(layout.x_of_edge[e]);
+    layout.at.z.push_back(layout.z_of_edge[e]);
+  }
+  return layout;
+}
+
+// The posterior covariance C = F^-1 of the pooled model at its mode (F:
+// MlInformation with the ties; the Laplace approximation), by the Schur
+// complement on the shared unknowns S: a pair's own unknowns (its group g)
+// are in its measurements and its ties only, so
+//     C_SS = (F_SS - sum_g F_Sg F_gg^-1 F_gS)^-1,   C_gS = -F_gg^-1 F_gS C_SS,
+//     C_gg = F_gg^-1 + F_gg^-1 F_gS C_SS F_Sg F_gg^-1,
+// and a tie's deviation d has Cov(d) = D C_(m,c) D^T, D = [D_member D_center]
+// (ml_objective.h).
+struct PooledPosterior {
+  InformationInverse<Eigen::Dynamic> shared;  // over X_0..X_{Kx-1}, Z_0..Z_{Kz-1}
+  std::vector<Matrix6d> own_x, own_z;         // per edge
+  std::vector<Matrix6d> deviation;            // per tie
+};
+
+PooledPosterior Posterior(const Prepared& p, const PooledLayout& layout, const Eigen::MatrixXd& F,
+                          const MlUnknowns& u) {
+  // Offsets in F's layout (MlInformation) and in S's.
+  const auto in_F = [&](bool x_side, int k) { return 6 * (x_side ? k : layout.num_x + k); };
+  const auto in_S = [&](bool x_side, int k) { return 6 * (x_side ? k : p.num_x + k); };
+  const auto append_block = [](int at, std::vector<int>* indices) {
+    for (int j = 0; j < 6; ++j) indices->push_back(at + j);
+  };
+  std::vector<int> S;
+  for (int k = 0; k < p.num_x; ++k) append_block(in_F(true, k), &S);
+  for (int k = 0; k < p.num_z; ++k) append_block(in_F(false, k), &S);
+  const size_t E = layout.x_of_edge.size();
+  // Per edge: its group's indices and where its own X and Z sit in it (-1: shared).
+  std::vector<std::vector<int>> groups(E);
+  std::vector<int> x_in_group(E, -1), z_in_group(E, -1);
+  for (size_t e = 0; e < E; ++e) {
+    if (layout.x_of_edge[e] >= p.num_x) {
+      x_in_group[e] = static_cast<int>(groups[e].size());
+      append_block(in_F(true, layout.x_of_edge[e]), &groups[e]);
+    }
+    if (layout.z_of_edge[e] >= p.num_z) {
+      z_in_group[e] = static_cast<int>(groups[e].size());
+      append_block(in_F(false, layout.z_of_edge[e]), &groups[e]);
+    }
+  }
+  Eigen::MatrixXd reduced = F(S, S);
+  std::vector<Eigen::MatrixXd> F_gg_inverse(E), W(E);
+  for (size_t e = 0; e < E; ++e) {
+    if (groups[e].empty()) continue;
+    const Eigen::MatrixXd F_gg = F(groups[e], groups[e]);
+    const Eigen::MatrixXd F_gS = F(groups[e], S);
+    F_gg_inverse[e] = F_gg.ldlt().solve(Eigen::MatrixXd::Identity(F_gg.rows(), F_gg.cols()));
+    W[e] = F_gg_inverse[e] * F_gS;
+    reduced -= F_gS.transpose() * W[e];
+  }
+  PooledPosterior post;
+  post.shared = InvertInformation<Eigen::Dynamic>(Eigen::MatrixXd(0.5 * (reduced + reduced.transpose())));
+  if (post.shared.singular) return post;
+  const Eigen::MatrixXd& C = post.shared.covariance;
+  std::vector<Eigen::MatrixXd> C_gg(E), C_gS(E);
+  for (size_t e = 0; e < E; ++e) {
+    if (!groups[e].empty()) {
+      C_gS[e] = -W[e] * C;
+      C_gg[e] = F_gg_inverse[e] + W[e] * C * W[e].transpose();
+    }
+    const int x = layout.x_of_edge[e], z = layout.z_of_edge[e];
+    post.own_x.push_back(x_in_group[e] >= 0 ? Matrix6d(C_gg[e].block<6, 6>(x_in_group[e], x_in_group[e]))
+                                            : Matrix6d(C.block<6, 6>(in_S(true, x), in_S(true, x))));
+    post.own_z.push_back(z_in_group[e] >= 0 ? Matrix6d(C_gg[e].block<6, 6>(z_in_group[e], z_in_group[e]))
+                                            : Matrix6d(C.block<6, 6>(in_S(false, z), in_S(false, z))));
+  }
+  for (size_t t = 0; t < layout.ties.size(); ++t) {
+    const internal::MlTie& tie = layout.ties[t];
+    const int e = layout.tie_edge[t];
+    const int m = tie.x_side ? x_in_group[e] : z_in_group[e];
+    const int c = in_S(tie.x_side, tie.center);
+    const internal::MlTieLinearization lin = internal::LinearizeTie(tie, u);
+    const Matrix6d cross = lin.d_member * C_gS[e].block<6, 6>(m, c) * lin.d_center.transpose();
+    post.deviation.push_back(lin.d_member * C_gg[e].block<6, 6>(m, m) * lin.d_member.transpose() +
+                             lin.d_center * C.block<6, 6>(c, c) * lin.d_center.transpose() + cross +
+                             cross.transpose());
+  }
+  return post;
+}
+
+// The search of one spread tau (header) in u = log tau^2 for the fixed point
+// of the EM update tau^2 <- G(tau^2): h(u) = log(G / tau^2) = 0, h
+// decreasing in u. A secant step on h where its slope is negative (the EM
+// map's rate r gives h' = r - 1 in (-1, 0): the step -h / h' is the EM step
+// h accelerated), the EM step h otherwise, at most a factor e^3 in tau^2;
+// once h has been seen on both sides of 0, steps stay inside that bracket
+// (else its midpoint). Towards a boundary at tau = 0, h ~ -c tau^2 (small,
+// and secant steps of about -1 that would never end): straight to lo, the
+// floor. At lo with h <= 0 the spread is at the boundary: zero, the strict
+// model. Settled when the next step is below a quarter of the standard error
+// of log tau^2, sqrt(2 / gamma) (gamma: the number of deviation axes the
+// data determine, sum 1 - Var(d) / tau^2; MacKay 1992, "Bayesian
+// interpolation"), or 5e-3: finer than that the data do not tell.
+struct SpreadSearch {
+  double u = 0.0, lo = 0.0, hi = 0.0;
+  bool settled = false;
+  bool at_zero = false;
+
+  // h at u, and gamma (the number of deviation axes the data determine).
+  void Update(double h, double gamma) {
+    if (h > 0.0) {
+      below_ = std::max(below_, u);
+    } else {
+      above_ = std::min(above_, u);
+    }
+    double step = h;
+    if (has_previous_ && u != u_previous_) {
+      const double slope = (h - h_previous_) / (u - u_previous_);
+      if (slope < 0.0) step = -h / slope;
+    }
+    step = std::clamp(step, -3.0, 3.0);
+    if (h < 0.0 && h > -0.05 && step < -0.5 && below_ == -INFINITY) step = lo - u;
+    double next = std::clamp(u + step, lo, hi);
+    if (!(next > below_ && next < above_) && below_ > -INFINITY && above_ < INFINITY) {
+      next = 0.5 * (below_ + above_);
+    }
+    at_zero = u <= lo && h <= 0.0;
+    const double tolerance = std::max(5e-3, 0.25 * std::sqrt(2.0 / std::max(gamma, 1e-12)));
+    settled = at_zero || std::abs(next - u) < tolerance || (u >= hi && h >= 0.0) || above_ - below_ < tolerance;
+    has_previous_ = true;
+    u_previous_ = u;
+    h_previous_ = h;
+    u = next;
+  }
+  double Tau() const { return std::exp(0.5 * u); }
+
+ private:
+  bool has_previous_ = false;
+  double u_previous_ = 0.0, h_previous_ = 0.0;
+  double below_ = -INFINITY, above_ = INFINITY;  // h > 0 at below_, h <= 0 at above_
+};
+
+struct PooledFit {
+  Check check = Check::Ok();
+  MlState state;
+  PooledLayout layout;
+  PooledPosterior posterior;
+  NoiseLevel spread;  // per axis, of the last mode; 0 for a part at the boundary
+  int rounds = 0;
+  bool settled = false;
+  bool rigid = false;  // both spreads at the boundary: the strict model
+};
+
+// Requires a layout with ties.
+PooledFit Pool(const Prepared& p, const MeasurementGraph& graph, const JointFit& strict,
+               PooledLayout layout_of_graph, const CalibrateOptions& options) {
+  const MlOptions& ml = options.solver.ml;
+  PooledFit fit;
+  fit.layout = std::move(layout_of_graph);
+  PooledLayout& layout = fit.layout;
+  // The start: the strict fit, every pair's own unknowns at the shared ones.
+  fit.state = strict.state;
+  for (size_t e = 0; e < graph.edges.size(); ++e) {
+    if (layout.x_of_edge[e] >= p.num_x) fit.state.unknowns.X.push_back(strict.state.unknowns.X[graph.edges[e].x]);
+    if (layout.z_of_edge[e] >= p.num_z) fit.state.unknowns.Z.push_back(strict.state.unknowns.Z[graph.edges[e].z]);
+  }
+  std::vector<NoiseModel> models = strict.models;
+  // The scale of the search: the measurements' RMS noise per axis.
+  double rotation2 = 0.0, translation2 = 0.0;
+  for (const NoiseModel& m : models) {
+    rotation2 += m.A.rotation_rad * m.A.rotation_rad + m.B.rotation_rad * m.B.rotation_rad;
+    translation2 += m.A.translation * m.A.translation + m.B.translation * m.B.translation;
+  }
+  const double rotation_scale = std::sqrt(rotation2 / models.size());
+  const double translation_scale = std::sqrt(translation2 / models.size());
+  std::vector<PosePair> all;
+  for (const LabelledPair& pair : p.problem.pairs) all.push_back({pair.A, pair.B});
+  const double length = CharacteristicLength(all);
+  const auto search_of = [](double scale, double hi) {
+    SpreadSearch s;
+    s.u = std::log(std::pow(3.0 * scale, 2));
+    s.lo = std::log(std::pow(1e-2 * scale, 2));
+    s.hi = std::max(s.u, std::log(hi * hi));
+    return s;
+  };
+  SpreadSearch rotation = search_of(rotation_scale, 0.5);
+  SpreadSearch translation = search_of(translation_scale, std::max(length, 1e3 * translation_scale));
+  internal::MlRho rho;
+  rho.loss = ml.loss;
+  rho.scale = ml.loss_scale;
+  // The mode at the ties' spreads from fit.state, and its posterior (false
+  // and fit.check set when it fails).
+  const auto solve = [&](bool polish) {
+    const std::vector<MlTerm> terms = TermsOf(p, models, layout.at);
+    const internal::MlMinimization mode =
+        internal::MinimizeMlObjective(terms, rho, fit.state, ml.max_iterations, layout.ties, polish);
+    if (!mode.converged) {
+      fit.check = Failure(Status::kNoConvergence, "ml: the pooled solve did not reach a minimum in " +
+                                                      std::to_string(mode.iterations) + " iterations");
+      return false;
+    }
+    fit.state = mode.state;
+    fit.posterior =
+        Posterior(p, layout, internal::MlInformation(terms, fit.state, layout.ties), fit.state.unknowns);
+    if (fit.posterior.shared.singular) {
+      fit.check = Failure(Status::kDegenerate, "ml: the pooled model leaves the shared unknowns undetermined");
+      return false;
+    }
+    return true;
+  };
+  for (fit.rounds = 1; fit.rounds <= kMaxPoolingRounds; ++fit.rounds) {
+    const NoiseLevel tau{rotation.Tau(), translation.Tau()};
+    for (internal::MlTie& tie : layout.ties) tie.spread = tau;
+    if (!solve(false)) return fit;
+    // The EM update (header): tau^2 <- mean over the ties' axes of d^2 +
+    // Var(d); gamma = sum over them of 1 - Var(d) / tau^2.
+    double d2_rotation = 0.0, d2_translation = 0.0, var_rotation = 0.0, var_translation = 0.0;
+    for (size_t t = 0; t < layout.ties.size(); ++t) {
+      const Vector6d d = internal::LinearizeTie(layout.ties[t], fit.state.unknowns).deviation;
+      const Matrix6d& V = fit.posterior.deviation[t];
+      var_rotation += V.topLeftCorner<3, 3>().trace();
+      var_translation += V.bottomRightCorner<3, 3>().trace();
+      d2_rotation += d.head<3>().squaredNorm();
+      d2_translation += d.tail<3>().squaredNorm();
+    }
+    const double axes = 3.0 * layout.ties.size();
+    const double tr2 = tau.rotation_rad * tau.rotation_rad, tt2 = tau.translation * tau.translation;
+    fit.spread = tau;
+    rotation.Update(std::log((d2_rotation + var_rotation) / axes / tr2), axes - var_rotation / tr2);
+    translation.Update(std::log((d2_translation + var_translation) / axes / tt2), axes - var_translation / tt2);
+    double change = 0.0;
+    if (strict.noise_estimated) {
+      bool estimated = false;
+      const std::vector<NoiseModel> next = NoiseModels(p, fit.state.unknowns, layout.at, &estimated);
+      for (size_t m = 0; m < next.size(); ++m) {
+        change = std::max({change, std::abs(next[m].A.rotation_rad / models[m].A.rotation_rad - 1.0),
+                           std::abs(next[m].A.translation / models[m].A.translation - 1.0)});
+      }
+      models = next;
+    }
+    if (rotation.settled && translation.settled && !(change > 1e-4)) {
+      fit.settled = true;
+      break;
+    }
+  }
+  fit.rounds = std::min(fit.rounds, kMaxPoolingRounds);
+  fit.rigid = rotation.at_zero && translation.at_zero;
+  // The answer: the mode at the last spreads, iterated on to rounding (so
+  // that it does not depend on the start, the pair order or the unit).
+  if (!fit.rigid && !solve(true)) return fit;
+  if (rotation.at_zero) fit.spread.rotation_rad = 0.0;
+  if (translation.at_zero) fit.spread.translation = 0.0;
+  return fit;
+}
+
+// Every pair's own unknowns when they are the shared ones (the strict model).
+std::vector<PairUnknowns> StrictPairUnknowns(const MeasurementGraph& graph, const LabelledCalibrationReport& strict) {
+  std::vector<PairUnknowns> out;
+  const bool known = strict.X_uncertainty.size() == strict.X.size();
+  for (const GraphEdge& edge : graph.edges) {
+    out.push_back({edge.x, edge.z, strict.X[edge.x], strict.Z[edge.z],
+                   known ? strict.X_uncertainty[edge.x] : UnknownUncertainty{},
+                   known ? strict.Z_uncertainty[edge.z] : UnknownUncertainty{}});
+  }
+  return out;
+}
+
+UnknownUncertainty UncertaintyOf(const Matrix6d& C) {
+  return {std::sqrt(C.topLeftCorner<3, 3>().trace()) * kDegPerRad, std::sqrt(C.bottomRightCorner<3, 3>().trace())};
+}
+
+// The report of the pooled model: the shared unknowns, each pair's own, the
+// residuals under the own ones, the covariance of the shared ones.
+void ReportPooled(const Prepared& p, const MeasurementGraph& graph, const PooledFit& fit,
+                  LabelledCalibrationReport* report) {
+  const MlUnknowns& u = fit.state.unknowns;
+  const PooledLayout& layout = fit.layout;
+  report->X.assign(u.X.begin(), u.X.begin() + p.num_x);
+  report->Z.assign(u.Z.begin(), u.Z.begin() + p.num_z);
+  report->residuals.clear();
+  for (size_t m = 0; m < p.problem.pairs.size(); ++m) {
+    const LabelledPair& pair = p.problem.pairs[m];
+    report->residuals.push_back(
+        PairResiduals({PosePair{pair.A, pair.B}}, u.X[layout.at.x[m]], u.Z[layout.at.z[m]])[0]);
+  }
+  report->covariance = fit.posterior.shared.covariance;
+  report->X_uncertainty.clear();
+  report->Z_uncertainty.clear();
+  for (int k = 0; k < p.num_x + p.num_z; ++k) {
+    const UnknownUncertainty unc = UncertaintyOf(report->covariance.block<6, 6>(6 * k, 6 * k));
+    (k < p.num_x ? report->X_uncertainty : report->Z_uncertainty).push_back(unc);
+  }
+  report->pair_unknowns.clear();
+  for (size_t e = 0; e < graph.edges.size(); ++e) {
+    report->pair_unknowns.push_back({graph.edges[e].x, graph.edges[e].z, u.X[layout.x_of_edge[e]],
+                                     u.Z[layout.z_of_edge[e]], UncertaintyOf(fit.posterior.own_x[e]),
+                                     UncertaintyOf(fit.posterior.own_z[e])});
+  }
+  report->pooling_rotation_deg = fit.spread.rotation_rad * kDegPerRad;
+  report->pooling_translation = fit.spread.translation;
+  report->pooling_rounds = fit.rounds;
+}
+
 }  // namespace
 
 LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
@@ -396,7 +756,34 @@ LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
   LabelledCalibrationReport report = Report(p, graph, fit);
   if (!report.ok()) return report;
   report.method = options.method;
-  report.rigid_cell = true;
+  report.rigid_cell = options.rigid_cell;
+  std::vector<std::string> pooling_warnings;
+  if (!options.rigid_cell) {
+    PooledLayout layout = LayoutOf(p, graph);
+    if (layout.ties.empty()) {
+      report.pair_unknowns = StrictPairUnknowns(graph, report);
+      pooling_warnings.push_back(
+          "no unknown is in two camera-target pairs or more: how far the pairs deviate from a rigid "
+          "cell cannot be estimated, and the strict model is the answer");
+    } else {
+      const PooledFit pooled = Pool(p, graph, fit, std::move(layout), options);
+      if (!pooled.check.ok()) {
+        report.pair_unknowns = StrictPairUnknowns(graph, report);
+        pooling_warnings.push_back("partial pooling failed (" + pooled.check.message +
+                                   "): the strict model is the answer");
+      } else if (pooled.rigid) {
+        // Both spreads at the boundary: the strict model is the estimate.
+        report.pair_unknowns = StrictPairUnknowns(graph, report);
+        report.pooling_rounds = pooled.rounds;
+      } else {
+        ReportPooled(p, graph, pooled, &report);
+      }
+      if (pooled.check.ok() && !pooled.settled) {
+        pooling_warnings.push_back("the pooling spreads did not settle in " + std::to_string(kMaxPoolingRounds) +
+                                   " rounds; the last are reported");
+      }
+    }
+  }
   report.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   if (graph.components > 1) {
@@ -410,6 +797,7 @@ LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
         "no noise model for some measurements: weights estimated from the residuals of each "
         "camera-target pair");
   }
+  report.warnings.insert(report.warnings.end(), pooling_warnings.begin(), pooling_warnings.end());
   return report;
 }
 

@@ -11,21 +11,80 @@
 // the pose level).
 //
 // Methods:
-//  - `ml` (the only one): the maximum-likelihood estimate of every unknown
-//    at once (solvers/ml.h, internal/ml_objective.h), with the noise model
-//    of each measurement (its labels' per-label levels, else the default;
-//    without any model, each camera-target pair's noise estimated from its
-//    residuals), under the strict model: one X per X label and one Z per Z
-//    label bind every measurement exactly (`rigid_cell` in the report is
-//    true, and the pooling spreads are 0). Partial pooling (each
-//    camera-target pair's own X and Z deviating from the shared ones under a
-//    zero-mean prior whose scale the data estimate) is not implemented.
+//  - `ml` (the only one): the maximum-likelihood estimate (solvers/ml.h,
+//    internal/ml_objective.h: the exact errors-in-variables objective) with
+//    the noise model of each measurement (its labels' per-label levels, else
+//    the default; without any model, each camera-target pair's noise
+//    estimated from its residuals), under one of two models of the cell.
 //    Start: per component of the graph, `kronecker` (kronecker.h) on the
 //    camera-target pair with most measurements that determines its X and Z
 //    alone, then every unknown next to a known one by averaging A X B^-1 or
 //    A^-1 Z B over their measurements (a spanning tree of the graph).
 //  - Every other method solves one camera-target pair: with labelled input
 //    it is refused with a message that says to use ml.
+//
+// The strict model (options.rigid_cell): one X per X label and one Z per Z
+// label bind every measurement exactly, A_m X_x(m) = Z_z(m) B_m; the
+// report's `rigid_cell` is true, the pooling spreads 0, `pair_unknowns`
+// empty.
+//
+// Partial pooling (the default): a real cell is not exactly rigid (time
+// offsets, per-camera detection biases, mounts that flex), so each
+// camera-target pair p = (x, z) has its own unknowns, deviating from the
+// shared ones in the noise model's convention (R (+) w = R Exp(w),
+// t (+) v = t + v; simulation/cell.h `nonrigid` draws them so):
+//     X_p = X_x (+) dX_p,   Z_p = Z_z (+) dZ_p,
+//     dX_p, dZ_p ~ N(0, diag(tau_r^2 I3, tau_t^2 I3)),
+// and measurement m of pair p is A_m X_p = Z_p B_m, with the likelihood of
+// the strict model (the same objective, the pair's own unknowns in place of
+// the shared ones). The spreads tau_r (rad per axis) and tau_t (length per
+// axis) are common to every pair and both sides. An unknown that is in one
+// pair only has no deviation of its own (it could not be told apart from
+// the shared one): that pair uses it directly.
+//  - Given tau, the estimate is the mode of the posterior of the shared and
+//    own unknowns (flat prior on the shared ones):
+//        min 1/2 sum_m s_m(X_p(m), Z_p(m)) + 1/2 sum_p |dX_p|^2_T + |dZ_p|^2_T,
+//    s_m the measurement's ml cost, T = diag(tau_r^2 I3, tau_t^2 I3) (the
+//    ties of ml_objective.h), by Levenberg-Marquardt from the strict fit.
+//  - tau is estimated by (restricted) maximum likelihood, the unknowns and
+//    deviations integrated out under the Laplace approximation at that
+//    mode (posterior covariance C = F^-1, F the Gauss-Newton information
+//    with the prior, its change with the mode neglected): its stationary
+//    point is the fixed point of the EM update of a
+//    random-effects variance (Laird and Ware 1982, "Random-effects models
+//    for longitudinal data", Biometrics 38; Dempster, Rubin and Tsutakawa
+//    1981; the hierarchical normal model of Gelman et al., Bayesian Data
+//    Analysis, ch. 5),
+//        tau_r^2 = 1/(3 D) sum_d (|d_w|^2 + tr Cov(d_w)),
+//        tau_t^2 = 1/(3 D) sum_d (|d_v|^2 + tr Cov(d_v)),
+//    over the D deviations d = (d_w, d_v) at the mode, Cov(d) from C (the
+//    Schur complement on the shared unknowns). The fixed point is found in
+//    log tau^2 by secant steps on the EM map (which alone would crawl),
+//    from 3x the measurements' RMS noise per axis, to a quarter of its
+//    standard error sqrt(2 / gamma), gamma = sum (1 - Var(d) / tau^2) over
+//    the deviations' axes (the number the data determine; MacKay 1992); the
+//    noise (when estimated) is re-estimated per pair from its residuals
+//    under its own unknowns each round; the last mode is iterated on to
+//    rounding. A spread whose update still shrinks at 1e-2 of the noise is
+//    at the boundary and reported as 0; when both are, the cell is rigid as
+//    far as the data tell and the estimate is the strict one (tau -> 0
+//    binds X_p = X_x, Z_p = Z_z).
+//  - A pair with many well-spread measurements determines its own X_p and
+//    Z_p nearly alone; a weak pair (little rotation) borrows the shared
+//    unknowns through the prior, along the directions its data leave loose.
+//  - Report: `rigid_cell` false, `pooling_rotation_deg` and
+//    `pooling_translation` the estimated tau_r (degrees) and tau_t,
+//    `pair_unknowns` each pair's own X_p and Z_p with their posterior
+//    uncertainty, the residuals under each pair's own X_p and Z_p. X and Z
+//    are the shared unknowns, the centres of the pairs' own ones; their
+//    uncertainty and covariance are the posterior covariance of the centres
+//    at the estimated tau (the deviations integrated out, tau's own
+//    uncertainty not included), so an unknown seen in few pairs is
+//    uncertain by about tau / sqrt(its pairs) at least. The observability of
+//    every unknown is judged on the strict model.
+//  - No unknown in two pairs or more: nothing tells the deviations apart
+//    from the shared unknowns; the answer is the strict one, with a
+//    warning (so too, naming the reason, when the pooled solve fails).
 //
 // Not available with labelled input, and refused with a message naming the
 // option: `robust`, `certify`, `repeat` other than 1.
@@ -64,6 +123,14 @@ struct UnknownUncertainty {
   double translation = 0.0;
 };
 
+// One camera-target pair's own unknowns under partial pooling (header).
+struct PairUnknowns {
+  int x = 0;  // label indices
+  int z = 0;
+  Rigid3 X, Z;
+  UnknownUncertainty X_uncertainty, Z_uncertainty;
+};
+
 struct LabelledCalibrationReport : Outcome {
   using Outcome::Outcome;
 
@@ -74,11 +141,15 @@ struct LabelledCalibrationReport : Outcome {
   // Z_0..Z_{Kz-1} (rotations in radians); empty when not computed.
   std::vector<UnknownUncertainty> X_uncertainty, Z_uncertainty;
   Eigen::MatrixXd covariance;
-  // Partial pooling: the estimated per-axis spread of the pairs' own X and
-  // Z about the shared ones (0 with rigid_cell).
+  // Partial pooling (header): the estimated per-axis spreads tau_r (in
+  // degrees) and tau_t of the pairs' own X and Z about the shared ones (0
+  // with rigid_cell, or at the boundary), the rounds of their search, and
+  // every pair's own unknowns (graph.edges order; empty with rigid_cell).
   double pooling_rotation_deg = 0.0;
   double pooling_translation = 0.0;
+  int pooling_rounds = 0;
   bool rigid_cell = false;
+  std::vector<PairUnknowns> pair_unknowns;
   // Every measurement's residual under the final estimate (its pair's own
   // X and Z with pooling), input order.
   std::vector<PairResidual> residuals;
@@ -89,8 +160,8 @@ struct LabelledCalibrationReport : Outcome {
 
 // Validates once (CheckLabelledProblem, the options), inverts conventions
 // (options.invert_A / invert_B), then solves (header). Uses options.method,
-// solver, invert_A, invert_B, caller (for the messages); refuses robust,
-// certify and repeat != 1.
+// solver, invert_A, invert_B, rigid_cell, caller (for the messages);
+// refuses robust, certify and repeat != 1.
 LabelledCalibrationReport CalibrateLabelled(const LabelledProblem& problem,
                                             const CalibrateOptions& options = {});
 

@@ -2,8 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <numeric>
+
 #include "axzb/core/random.h"
 #include "axzb/core/so3.h"
+#include "axzb/model/metrics.h"
+#include "axzb/numerics/statistics.h"
+#include "axzb/simulation/cell.h"
 #include "axzb/simulation/simulator.h"
 #include "test_util.h"
 
@@ -148,6 +156,222 @@ TEST(Labelled, ADisconnectedGraphIsSolvedPerComponentWithAWarning) {
   EXPECT_NE(r.warnings[0].find("2 components"), std::string::npos);
   EXPECT_LT(RotationErrorDeg(r.X[1], b.X[0]), 1.0);
   EXPECT_LT(RotationErrorDeg(r.Z[0], a.Z[0]), 1.0);
+}
+
+// ------------------------------------------------------------ pooling ---
+
+// A simulated cell (simulation/cell.h) with every fourth measurement of
+// each camera-target pair held out.
+struct HeldOut {
+  CellSimulation sim;
+  LabelledProblem train;
+  std::vector<size_t> held;  // into sim.problem.pairs
+};
+
+HeldOut SplitCell(const CellOptions& options) {
+  HeldOut h;
+  h.sim = SimulateCell(options);
+  h.train = h.sim.problem;
+  h.train.pairs.clear();
+  std::map<std::pair<int, int>, int> seen;
+  for (size_t m = 0; m < h.sim.problem.pairs.size(); ++m) {
+    const LabelledPair& pair = h.sim.problem.pairs[m];
+    if (seen[{pair.x, pair.z}]++ % 4 == 3) {
+      h.held.push_back(m);
+    } else {
+      h.train.pairs.push_back(pair);
+    }
+  }
+  return h;
+}
+
+// How well (X, Z) predict the held-out measurements of pair (x, z): the RMS
+// over them of the error of Z B^_m X^-1 against the noise-free A^_m, per
+// axis in units of the noise of A (the truth of the simulation, so the
+// measurement noise of the held-out poses does not blur the comparison).
+double PredictionError(const HeldOut& h, int x, int z, const Rigid3& X, const Rigid3& Z) {
+  const NoiseLevel& sigma = h.sim.problem.noise->A;
+  double sum = 0.0;
+  int count = 0;
+  for (size_t m : h.held) {
+    const LabelledPair& exact = h.sim.noise_free[m];
+    if (exact.x != x || exact.z != z) continue;
+    const Vector6d e = PairError({exact.A, exact.B}, X, Z);
+    sum += e.head<3>().squaredNorm() / std::pow(sigma.rotation_rad, 2) +
+           e.tail<3>().squaredNorm() / std::pow(sigma.translation, 2);
+    ++count;
+  }
+  return std::sqrt(sum / (6.0 * count));
+}
+
+// Per linked camera-target pair: the prediction errors of the pooled
+// estimate (the pair's own X_p, Z_p), of the strict one (the shared X, Z)
+// and of the pair alone (Calibrate on its training measurements; infinity
+// when they do not determine it).
+struct PairComparison {
+  std::vector<double> pooled, strict, alone;
+  std::vector<bool> weak;
+};
+
+PairComparison Compare(const HeldOut& h, const LabelledCalibrationReport& pooled,
+                       const LabelledCalibrationReport& strict) {
+  PairComparison c;
+  for (const PairUnknowns& own : pooled.pair_unknowns) {
+    c.pooled.push_back(PredictionError(h, own.x, own.z, own.X, own.Z));
+    c.strict.push_back(PredictionError(h, own.x, own.z, strict.X[own.x], strict.Z[own.z]));
+    const CalibrationReport alone = Calibrate(PairProblem(h.train, own.x, own.z));
+    c.alone.push_back(alone.result.ok() ? PredictionError(h, own.x, own.z, alone.result.X, alone.result.Z)
+                                        : std::numeric_limits<double>::infinity());
+    bool weak = false;
+    for (const CellSimulation::Link& link : h.sim.links) {
+      if (link.x == own.x && link.z == own.z) weak = link.weak;
+    }
+    c.weak.push_back(weak);
+  }
+  return c;
+}
+
+// The median of a / b over the pairs that `keep` selects.
+double MedianRatio(const std::vector<double>& a, const std::vector<double>& b, const std::vector<bool>& keep) {
+  std::vector<double> r;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (keep[i]) r.push_back(a[i] / b[i]);
+  }
+  return Median(r);
+}
+
+// A non-rigid cell: each camera-target pair's own X_p, Z_p deviate from the
+// shared ones by 0.3 deg and 3 mm per axis, three times the noise of A.
+CellOptions NonRigidCell(uint64_t seed) {
+  CellOptions o;
+  o.num_cameras = 4;
+  o.num_targets = 4;
+  o.num_stations = 40;
+  o.pair_fraction = 0.6;
+  o.weak_pair_fraction = 0.6;
+  o.nonrigid = NoiseLevel{0.3 * kRadPerDeg, 0.003};
+  o.seed = seed;
+  return o;
+}
+
+TEST(LabelledPooling, PredictsANonRigidCellBetterThanTheStrictModelAndWeakPairsBetterThanAlone) {
+  for (uint64_t seed : {1, 2}) {
+    SCOPED_TRACE(seed);
+    const HeldOut h = SplitCell(NonRigidCell(seed));
+    const LabelledCalibrationReport pooled = CalibrateLabelled(h.train);
+    ASSERT_TRUE(pooled.ok()) << pooled.message;
+    CalibrateOptions rigid;
+    rigid.rigid_cell = true;
+    const LabelledCalibrationReport strict = CalibrateLabelled(h.train, rigid);
+    ASSERT_TRUE(strict.ok()) << strict.message;
+    EXPECT_FALSE(pooled.rigid_cell);
+    ASSERT_EQ(pooled.pair_unknowns.size(), pooled.graph.edges.size());
+    const PairComparison c = Compare(h, pooled, strict);
+    const std::vector<bool> all(c.pooled.size(), true);
+    std::vector<bool> strong(c.weak.size());
+    for (size_t i = 0; i < c.weak.size(); ++i) strong[i] = !c.weak[i];
+    ASSERT_GE(std::count(c.weak.begin(), c.weak.end(), true), 2);
+    // The median pair: far better than the strict model, which the
+    // deviations bias.
+    EXPECT_LT(MedianRatio(c.pooled, c.strict, all), 0.5);
+    // Weak pairs (a few degrees of rotation of their own) borrow from the
+    // shared unknowns: better than alone.
+    EXPECT_LT(MedianRatio(c.pooled, c.alone, c.weak), 0.8);
+    // Strong pairs end near their own solution: about as good as alone.
+    EXPECT_LT(MedianRatio(c.pooled, c.alone, strong), 1.1);
+  }
+}
+
+TEST(LabelledPooling, TheSpreadsRecoverTheSimulatedNonRigidity) {
+  for (uint64_t seed : {1, 3}) {
+    SCOPED_TRACE(seed);
+    const CellOptions o = NonRigidCell(seed);
+    const LabelledCalibrationReport r = CalibrateLabelled(SimulateCell(o).problem);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_GT(r.pooling_rotation_deg, 0.6 * o.nonrigid.rotation_rad * kDegPerRad);
+    EXPECT_LT(r.pooling_rotation_deg, 1.5 * o.nonrigid.rotation_rad * kDegPerRad);
+    EXPECT_GT(r.pooling_translation, 0.6 * o.nonrigid.translation);
+    EXPECT_LT(r.pooling_translation, 1.5 * o.nonrigid.translation);
+    // The residuals are those of each pair's own unknowns: at the noise.
+    EXPECT_LT(RmsResidual(r.residuals).rotation_deg, 2.5 * o.noise.A.rotation_rad * kDegPerRad * std::sqrt(3.0));
+  }
+}
+
+TEST(LabelledPooling, WithoutANoiseModelEachPairsNoiseIsEstimated) {
+  CellOptions o = NonRigidCell(4);
+  o.attach_noise_model = false;
+  const LabelledCalibrationReport r = CalibrateLabelled(SimulateCell(o).problem);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.pooling_rotation_deg, 0.5 * o.nonrigid.rotation_rad * kDegPerRad);
+  EXPECT_LT(r.pooling_rotation_deg, 2.0 * o.nonrigid.rotation_rad * kDegPerRad);
+  EXPECT_GT(r.pooling_translation, 0.5 * o.nonrigid.translation);
+  EXPECT_LT(r.pooling_translation, 2.0 * o.nonrigid.translation);
+}
+
+TEST(LabelledPooling, ARigidCellHasSmallSpreadsAndTheStrictEstimate) {
+  for (uint64_t seed : {1, 2}) {
+    SCOPED_TRACE(seed);
+    CellOptions o = NonRigidCell(seed);
+    o.nonrigid = NoiseLevel{0.0, 0.0};
+    const CellSimulation sim = SimulateCell(o);
+    const LabelledCalibrationReport pooled = CalibrateLabelled(sim.problem);
+    CalibrateOptions rigid;
+    rigid.rigid_cell = true;
+    const LabelledCalibrationReport strict = CalibrateLabelled(sim.problem, rigid);
+    ASSERT_TRUE(pooled.ok()) << pooled.message;
+    ASSERT_TRUE(strict.ok()) << strict.message;
+    // Far below what the non-rigid cell above gives (0.3 deg, 3 mm), and
+    // below the noise of one measurement.
+    EXPECT_LT(pooled.pooling_rotation_deg, 0.3 * o.noise.A.rotation_rad * kDegPerRad);
+    EXPECT_LT(pooled.pooling_translation, 0.3 * o.noise.A.translation);
+    for (size_t k = 0; k < strict.X.size(); ++k) {
+      EXPECT_LT(RotationErrorDeg(pooled.X[k], strict.X[k]), 0.5 * strict.X_uncertainty[k].rotation_deg);
+      EXPECT_LT(TranslationError(pooled.X[k], strict.X[k]), 0.5 * strict.X_uncertainty[k].translation);
+    }
+    for (size_t k = 0; k < strict.Z.size(); ++k) {
+      EXPECT_LT(RotationErrorDeg(pooled.Z[k], strict.Z[k]), 0.5 * strict.Z_uncertainty[k].rotation_deg);
+      EXPECT_LT(TranslationError(pooled.Z[k], strict.Z[k]), 0.5 * strict.Z_uncertainty[k].translation);
+    }
+  }
+}
+
+TEST(LabelledPooling, RigidCellAsksForTheStrictModel) {
+  const HeldOut h = SplitCell(NonRigidCell(1));
+  CalibrateOptions rigid;
+  rigid.rigid_cell = true;
+  const LabelledCalibrationReport strict = CalibrateLabelled(h.train, rigid);
+  ASSERT_TRUE(strict.ok()) << strict.message;
+  EXPECT_TRUE(strict.rigid_cell);
+  EXPECT_EQ(strict.pooling_rotation_deg, 0.0);
+  EXPECT_EQ(strict.pooling_translation, 0.0);
+  EXPECT_TRUE(strict.pair_unknowns.empty());
+  // Every residual is that of the shared X and Z.
+  ASSERT_EQ(strict.residuals.size(), h.train.pairs.size());
+  for (size_t m = 0; m < h.train.pairs.size(); ++m) {
+    const LabelledPair& pair = h.train.pairs[m];
+    const PairResidual e = PairResiduals({PosePair{pair.A, pair.B}}, strict.X[pair.x], strict.Z[pair.z])[0];
+    EXPECT_NEAR(strict.residuals[m].rotation_deg, e.rotation_deg, 1e-12);
+  }
+  // The pooled default differs on this non-rigid cell: its residuals, under
+  // each pair's own unknowns, are smaller.
+  const LabelledCalibrationReport pooled = CalibrateLabelled(h.train);
+  ASSERT_TRUE(pooled.ok());
+  EXPECT_LT(RmsResidual(pooled.residuals).rotation_deg, 0.8 * RmsResidual(strict.residuals).rotation_deg);
+}
+
+TEST(LabelledPooling, WithoutAnUnknownInTwoPairsTheStrictModelIsTheAnswer) {
+  const Cell cell = MakeCell(1, 1, 8, 0.1, 0.001, 4);
+  const LabelledCalibrationReport r = CalibrateLabelled(cell.problem);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_FALSE(r.rigid_cell);
+  EXPECT_EQ(r.pooling_rotation_deg, 0.0);
+  ASSERT_EQ(r.pair_unknowns.size(), 1u);
+  EXPECT_EQ(RotationErrorDeg(r.pair_unknowns[0].X, r.X[0]), 0.0);
+  EXPECT_EQ(std::count_if(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) {
+                            return w.find("no unknown is in two camera-target pairs") != std::string::npos;
+                          }),
+            1);
 }
 
 TEST(LabelledProblem, TyposAreWarnedAndNumberedLabelsAreNot) {
