@@ -935,6 +935,33 @@ TEST(Cli, ACellsErrorsAreWithinItsPerLabelUncertainty) {
   }
 }
 
+TEST(Cli, ANonRigidCellIsPooledUnlessRigidCellIsAsked) {
+  const CliRun sim = Axzb("simulate --cameras 4 --targets 4 --stations 40 --noise gaussian --seed 3 "
+                          "--nonrigid-deg 0.3 --nonrigid-translation 3",
+                          "cell_nonrigid");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const std::string input = WriteFile("cell_nonrigid.json", sim.out);
+  const CliRun pooled = Axzb("calibrate " + input, "cell_nonrigid_pooled");
+  ASSERT_EQ(pooled.status, 0) << pooled.err;
+  const json out = json::parse(pooled.out);
+  EXPECT_EQ(out["pooling"]["rigid_cell"], false);
+  // The simulated deviations: 0.3 deg and 3 mm per axis.
+  EXPECT_GT(out["pooling"]["rotation_deg"].get<double>(), 0.15);
+  EXPECT_LT(out["pooling"]["rotation_deg"].get<double>(), 0.6);
+  EXPECT_GT(out["pooling"]["translation"].get<double>(), 1.5);
+  EXPECT_LT(out["pooling"]["translation"].get<double>(), 6.0);
+  EXPECT_EQ(out["pooling"]["pairs"].size(), out["graph"]["edges"].size());
+  const CliRun strict = Axzb("calibrate --rigid-cell " + input, "cell_nonrigid_strict");
+  ASSERT_EQ(strict.status, 0) << strict.err;
+  const json out_strict = json::parse(strict.out);
+  EXPECT_EQ(out_strict["pooling"]["rigid_cell"], true);
+  EXPECT_EQ(out_strict["pooling"]["rotation_deg"], 0.0);
+  EXPECT_FALSE(out_strict["pooling"].contains("pairs"));
+  // The strict model cannot fit each pair's own deviation.
+  EXPECT_LT(out["residuals"]["rms_rotation_deg"].get<double>(),
+            0.9 * out_strict["residuals"]["rms_rotation_deg"].get<double>());
+}
+
 TEST(Cli, UnlabelledInputGivesOneXAndOneZAsBefore) {
   const CliRun sim = Axzb("simulate --case 4 --stations 12 --seed 2", "unlabelled");
   ASSERT_EQ(sim.status, 0) << sim.err;

@@ -79,6 +79,10 @@ Command AddCalibrateCommand(CLI::App* parent) {
   app->add_flag("--robust", args->named.robust,
                 "tolerate outlier pairs (RANSAC over sets of 3 pairs, then the method on the "
                 "inliers); adds \"inliers\" to the output");
+  app->add_flag("--rigid-cell", args->named.rigid_cell,
+                "labelled input: the strict model, one X and one Z per label binding every measurement "
+                "(default: partial pooling, each camera-target pair's own X and Z deviating from the "
+                "shared ones by a spread the data estimate)");
   app->add_flag("--certify", args->named.certify,
                 "certify the global optimality of the chordal cost (docs/formats.md); adds "
                 "\"certificate\" to the output");

@@ -102,7 +102,7 @@ class LabelledCalibrationResult:
     @property
     def graph(self) -> dict[str, Any]: """{'edges': [...], 'components': [...]}."""
     @property
-    def pooling(self) -> dict[str, Any]: """{'rigid_cell', 'rotation_deg', 'translation'}."""
+    def pooling(self) -> dict[str, Any]: """{'rigid_cell', 'rotation_deg', 'translation'}; pooled: 'rounds', 'pairs'."""
     @property
     def warnings(self) -> list[str]: """Plain-words warnings."""
     @property
@@ -196,8 +196,10 @@ def calibrate(A: ArrayLike, B: ArrayLike, method: str = "ml", noise: Optional[No
               mpso_range_tx: Optional[Tuple[float, float]] = None,
               mpso_range_tz: Optional[Tuple[float, float]] = None,
               x: Optional[Sequence[str]] = None,
-              z: Optional[Sequence[str]] = None) -> Union[CalibrationResult, LabelledCalibrationResult]:
-    """Solve A_i X = Z B_i; A, B: (n, 4, 4); x, z: one label per pair (labelled unknowns). ValueError on bad input."""
+              z: Optional[Sequence[str]] = None,
+              rigid_cell: bool = False) -> Union[CalibrationResult, LabelledCalibrationResult]:
+    """Solve A_i X = Z B_i; A, B: (n, 4, 4); x, z: one label per pair (labelled unknowns); rigid_cell: the strict
+    model for labelled unknowns (default: partial pooling). ValueError on bad input."""
 
 def certify(A: ArrayLike, B: ArrayLike, X: ArrayLike, Z: ArrayLike, noise: Optional[NoiseDict] = None,
             search: bool = True) -> Certificate:

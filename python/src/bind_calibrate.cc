@@ -411,8 +411,10 @@ void BindCalibrate(py::module_& m) {
                              "the measurement graph: {'edges': [{'x', 'z', 'measurements'}], 'components': "
                              "[{'X': [labels], 'Z': [labels]}]}")
       .def_property_readonly("pooling", [](const PyLabelledCalibration& c) { return py::object(JsonLoads(c.ToJson())["pooling"]); },
-                             "{'rigid_cell', 'rotation_deg', 'translation'}: how far each camera-target pair's "
-                             "own X and Z were let deviate from the shared ones")
+                             "{'rigid_cell', 'rotation_deg', 'translation'} and, with partial pooling, "
+                             "'rounds' and 'pairs': [{'x', 'z', 'X', 'Z', 'uncertainty'}]: the estimated "
+                             "per-axis spreads of each camera-target pair's own X and Z about the shared ones, "
+                             "and each pair's own (the CLI's JSON)")
       .def_property_readonly("warnings", [](const PyLabelledCalibration& c) { return c.report.warnings; },
                              "plain-words warnings (a disconnected graph, likely typos in labels, estimated noise)")
       .def_property_readonly("solve_seconds", [](const PyLabelledCalibration& c) { return c.report.solve_seconds; },
@@ -435,7 +437,8 @@ void BindCalibrate(py::module_& m) {
          bool invert_A, bool invert_B, int repeat, bool certify, uint64_t mpso_seed, int mpso_particles,
          int mpso_swarms, int mpso_iterations, int mpso_threads, bool mpso_polish,
          std::optional<std::pair<double, double>> mpso_range_tx,
-         std::optional<std::pair<double, double>> mpso_range_tz, py::object x, py::object z) -> py::object {
+         std::optional<std::pair<double, double>> mpso_range_tz, py::object x, py::object z,
+         bool rigid_cell) -> py::object {
         NamedCalibrateOptions named;
         named.caller = Caller::kPython;
         named.method = method;
@@ -444,6 +447,7 @@ void BindCalibrate(py::module_& m) {
         named.invert_B = invert_B;
         named.repeat = repeat;
         named.certify = certify;
+        named.rigid_cell = rigid_cell;
         named.mpso.seed = mpso_seed;
         named.mpso.swarm_size = mpso_particles;
         named.mpso.num_swarms = mpso_swarms;
@@ -465,6 +469,7 @@ void BindCalibrate(py::module_& m) {
       py::arg("mpso_threads") = MpsoOptions().num_threads,
       py::arg("mpso_polish") = MpsoOptions().polish, py::arg("mpso_range_tx") = py::none(),
       py::arg("mpso_range_tz") = py::none(), py::arg("x") = py::none(), py::arg("z") = py::none(),
+      py::arg("rigid_cell") = NamedCalibrateOptions().rigid_cell,
       R"doc(Solve A_i X = Z B_i (axzb calibrate).
 
 A, B: (n, 4, 4) arrays (or lists of 4x4 matrices), A_i = world_from_camera,
@@ -486,7 +491,11 @@ x, z: several cameras and targets (labelled unknowns): one label per pair
 None (every pair "X" / "Z"). Eye-to-hand: x the target, z the camera; an
 eye-in-hand rig: x the camera, z the target. noise may then hold
 "per_label": {"cam_1": {"A": level, "B": level}}. The unknowns are solved
-jointly by ml (another method, robust, certify and repeat are refused).
+jointly by ml (another method, robust, certify and repeat are refused), by
+default with partial pooling: each camera-target pair's own X and Z deviate
+from the shared ones by spreads the data estimate (result.pooling);
+rigid_cell=True asks for the strict model (one X and one Z per label bind
+every measurement).
 
 Returns an axzb.CalibrationResult, or with labels an
 axzb.LabelledCalibrationResult (X, Z: dicts label -> (4, 4)). Raises

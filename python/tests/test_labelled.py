@@ -68,6 +68,26 @@ def test_labels_as_lists_arrays_or_tuples_give_the_same_result(cell):
         assert np.array_equal(a.X[label], b.X[label])
 
 
+def test_a_non_rigid_cell_is_pooled_unless_rigid_cell_is_asked(cli, tmp_path):
+    sim = axzb.simulate(cameras=4, targets=4, stations=40, case=4, noise="gaussian", seed=3,
+                        nonrigid_deg=0.3, nonrigid_translation=3.0)
+    pooled = axzb.calibrate(sim.A, sim.B, x=sim.x, z=sim.z, noise=sim.noise)
+    p = pooled.pooling
+    assert p["rigid_cell"] is False
+    # The simulated deviations: 0.3 deg and 3 mm per axis.
+    assert 0.15 < p["rotation_deg"] < 0.6 and 1.5 < p["translation"] < 6.0
+    assert [(q["x"], q["z"]) for q in p["pairs"]] == [(e["x"], e["z"]) for e in pooled.graph["edges"]]
+    strict = axzb.calibrate(sim.A, sim.B, x=sim.x, z=sim.z, noise=sim.noise, rigid_cell=True)
+    assert strict.pooling == {"rigid_cell": True, "rotation_deg": 0.0, "translation": 0.0}
+    assert pooled.residuals["rms_rotation_deg"] < 0.9 * strict.residuals["rms_rotation_deg"]
+    # The same as the CLI's --rigid-cell.
+    path = tmp_path / "nonrigid.json"
+    path.write_text(sim.to_json())
+    code, out, err = cli("calibrate", path, "--rigid-cell")
+    assert code == 0, err
+    assert without(strict.to_dict(), "solve_seconds") == without(json.loads(out), "solve_seconds")
+
+
 def test_unlabelled_input_is_as_before():
     sim = axzb.simulate(case=4, stations=10, seed=3)
     r = axzb.calibrate(sim.A, sim.B, noise=sim.noise)

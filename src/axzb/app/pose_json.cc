@@ -379,6 +379,20 @@ std::string LabelledReportToJson(const LabelledCalibrationReport& report, const 
   out["pooling"] = {{"rigid_cell", report.rigid_cell},
                     {"rotation_deg", report.pooling_rotation_deg},
                     {"translation", report.pooling_translation}};
+  if (!report.rigid_cell) {
+    json own = json::array();
+    for (const PairUnknowns& p : report.pair_unknowns) {
+      own.push_back({{"x", xl[p.x]},
+                     {"z", zl[p.z]},
+                     {"X", RigidToJson(p.X)},
+                     {"Z", RigidToJson(p.Z)},
+                     {"uncertainty",
+                      {{"X", {{"rotation_deg", p.X_uncertainty.rotation_deg}, {"translation", p.X_uncertainty.translation}}},
+                       {"Z", {{"rotation_deg", p.Z_uncertainty.rotation_deg}, {"translation", p.Z_uncertainty.translation}}}}}});
+    }
+    out["pooling"]["rounds"] = report.pooling_rounds;
+    out["pooling"]["pairs"] = own;
+  }
   out["warnings"] = report.warnings;
   if (report.inliers) out["inliers"] = *report.inliers;
   if (report.X_uncertainty.size() == report.X.size() && report.Z_uncertainty.size() == report.Z.size() &&

@@ -100,8 +100,12 @@ StatusOr<LabelledNoise> ParseLabelledNoiseJson(const std::string& text);
 // "components": [{"X": [labels], "Z": [labels]}]}, "residuals":
 // {"rms_rotation_deg", "rms_translation", "pairs": [{"rotation_deg",
 // "translation"}] per measurement, input order}, "pooling": {"rigid_cell",
-// "rotation_deg", "translation"}, "warnings", "solve_seconds", "inliers"
-// (robust). Must only be called for an ok() report.
+// "rotation_deg", "translation" (the spreads, calibration/labelled.h), and
+// without rigid_cell "rounds" and "pairs": [{"x", "z", "X": 4x4, "Z": 4x4,
+// "uncertainty": {"X": {"rotation_deg", "translation"}, "Z": {...}}}] each
+// camera-target pair's own unknowns, graph.edges order}, "warnings",
+// "solve_seconds", "inliers" (robust). Must only be called for an ok()
+// report.
 std::string LabelledReportToJson(const LabelledCalibrationReport& report,
                                  const LabelledProblem& problem);
 

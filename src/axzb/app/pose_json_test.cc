@@ -321,8 +321,24 @@ TEST(LabelledJson, TheOutputKeysEveryUnknownByLabel) {
   int measurements = 0;
   for (const json& e : out["graph"]["edges"]) measurements += e["measurements"].get<int>();
   EXPECT_EQ(measurements, static_cast<int>(problem.pairs.size()));
-  EXPECT_TRUE(out["pooling"].contains("rigid_cell"));
+  // Partial pooling (the default): the spreads and every pair's own unknowns.
+  EXPECT_EQ(out["pooling"]["rigid_cell"], false);
+  EXPECT_EQ(out["pooling"]["rotation_deg"].get<double>(), report.pooling_rotation_deg);
+  ASSERT_EQ(out["pooling"]["pairs"].size(), out["graph"]["edges"].size());
+  ASSERT_EQ(report.pair_unknowns.size(), out["graph"]["edges"].size());
+  const json& own = out["pooling"]["pairs"][1];
+  EXPECT_EQ(own["x"], problem.x_labels[report.pair_unknowns[1].x]);
+  EXPECT_EQ(own["z"], problem.z_labels[report.pair_unknowns[1].z]);
+  EXPECT_NEAR(own["Z"][2][3].get<double>(), report.pair_unknowns[1].Z.translation.z(), 1e-12);
+  EXPECT_GT(own["uncertainty"]["X"]["rotation_deg"].get<double>(), 0.0);
   EXPECT_TRUE(out["warnings"].is_array());
+  // The strict model: rigid_cell, no own unknowns.
+  CalibrateOptions rigid;
+  rigid.rigid_cell = true;
+  const LabelledCalibrationReport strict = CalibrateLabelled(problem, rigid);
+  ASSERT_TRUE(strict.ok()) << strict.message;
+  const json out_strict = json::parse(LabelledReportToJson(strict, problem));
+  EXPECT_EQ(out_strict["pooling"], json({{"rigid_cell", true}, {"rotation_deg", 0.0}, {"translation", 0.0}}));
 }
 
 }  // namespace
