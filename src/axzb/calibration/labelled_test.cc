@@ -297,6 +297,27 @@ TEST(LabelledPooling, TheSpreadsRecoverTheSimulatedNonRigidity) {
   }
 }
 
+// Spreads comparable to each pair's own uncertainty (half the noise of
+// one measurement): the deviations' estimation uncertainty must be counted
+// (the moments of the modes alone shrink towards 0).
+TEST(LabelledPooling, SpreadsNearEachPairsUncertaintyAreNotShrunk) {
+  double rotation = 0.0, translation = 0.0;
+  const int seeds = 4;
+  CellOptions o = NonRigidCell(1);
+  o.nonrigid = NoiseLevel{0.05 * kRadPerDeg, 0.0005};
+  for (int seed = 1; seed <= seeds; ++seed) {
+    o.seed = static_cast<uint64_t>(seed);
+    const LabelledCalibrationReport r = CalibrateLabelled(SimulateCell(o).problem);
+    ASSERT_TRUE(r.ok()) << r.message;
+    rotation += r.pooling_rotation_deg / (o.nonrigid.rotation_rad * kDegPerRad) / seeds;
+    translation += r.pooling_translation / o.nonrigid.translation / seeds;
+  }
+  EXPECT_GT(rotation, 0.8);
+  EXPECT_LT(rotation, 1.25);
+  EXPECT_GT(translation, 0.8);
+  EXPECT_LT(translation, 1.25);
+}
+
 TEST(LabelledPooling, WithoutANoiseModelEachPairsNoiseIsEstimated) {
   CellOptions o = NonRigidCell(4);
   o.attach_noise_model = false;
