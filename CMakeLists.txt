@@ -85,6 +85,7 @@ if(AXZB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  include(AxzbTests)  # axzb_add_gtest_batches
   add_subdirectory(tests)
 endif()
 

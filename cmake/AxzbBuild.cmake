@@ -52,3 +52,24 @@ function(axzb_unity_sources target)
   file(WRITE ${list_file} "${listed}")
   set_property(GLOBAL APPEND PROPERTY AXZB_UNITY_SOURCE_LISTS ${list_file})
 endfunction()
+
+# axzb_link_library_code_first(target lib...): where the target's own code
+# is compiled with other flags than the libraries' (AXZB_TEST_CXX_FLAGS, e.g.
+# the sanitizer build's -O0 tests and CLI), loads every member of the given
+# project libraries before the target's objects (--whole-archive, in the
+# link options, which come first on the link line). An Eigen or Ceres
+# template that both instantiate (JacobiSVD::compute, a product kernel) is
+# then kept in the libraries' optimized copy: the linker keeps the first copy
+# it meets, and with the objects first that was the -O0 one, which made the
+# library code it called run at -O0 (the sanitizer suite's heaviest tests
+# took twice as long). Without AXZB_TEST_CXX_FLAGS, nothing changes.
+function(axzb_link_library_code_first target)
+  if(NOT AXZB_TEST_CXX_FLAGS)
+    return()
+  endif()
+  set(files "")
+  foreach(lib ${ARGN})
+    list(APPEND files "$<TARGET_FILE:${lib}>")
+  endforeach()
+  target_link_options(${target} PRIVATE "LINKER:--whole-archive" ${files} "LINKER:--no-whole-archive")
+endfunction()
