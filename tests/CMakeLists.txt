@@ -1,6 +1,10 @@
 # One test binary for the library (unit tests beside the code in src/axzb and
-# cross-cutting suites here), one for the command line. Every test is
-# registered with CTest through gtest_discover_tests.
+# cross-cutting suites here), one for the command line. Their tests are
+# registered with CTest in batches of one suite (cmake/AxzbTests.cmake): a
+# failing batch's output names the failing test; to run one test alone,
+# `build/tests/axzb_tests --gtest_filter=Suite.Name`. ml's 1200-trial
+# efficiency test runs alone, so that scripts/test.sh can leave it out of
+# the sanitizer suite.
 file(GLOB_RECURSE AXZB_UNIT_TESTS CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/axzb/*_test.cc)
 file(GLOB AXZB_SUITE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
@@ -15,13 +19,18 @@ if(AXZB_WITH_OPENCV)
   target_compile_definitions(axzb_tests PRIVATE AXZB_WITH_OPENCV=1)
 endif()
 target_compile_definitions(axzb_tests PRIVATE AXZB_SHARED_DATA_DIR="${AXZB_SHARED_DATA_DIR}")
+# The sanitizer build: property tests draw fewer problems (test_util.h).
+if(AXZB_SANITIZE OR AXZB_BUILD_FUZZERS)
+  target_compile_definitions(axzb_tests PRIVATE AXZB_SANITIZED_BUILD=1)
+endif()
 # Their many image helpers (Render, Chessboard, Charuco, Realistic, ...)
 # share names with other image tests': each is compiled on its own.
 axzb_no_unity(${PROJECT_SOURCE_DIR}/src/axzb/images/detect_test.cc
               ${PROJECT_SOURCE_DIR}/src/axzb/images/pipeline_test.cc)
 axzb_unity_sources(axzb_tests)
 target_compile_options(axzb_tests PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
-gtest_discover_tests(axzb_tests DISCOVERY_TIMEOUT 60)
+axzb_link_library_code_first(axzb_tests axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app)
+axzb_add_gtest_batches(axzb_tests SOLO "^Ml\\.IsEfficientToWithinFourPercent$")
 
 add_executable(axzb_cli_tests cli_test.cc)
 target_link_libraries(axzb_cli_tests PRIVATE axzb axzb_simulation axzb_app GTest::gtest GTest::gtest_main
@@ -32,7 +41,8 @@ target_compile_definitions(axzb_cli_tests PRIVATE
 add_dependencies(axzb_cli_tests axzb_cli)
 axzb_unity_sources(axzb_cli_tests)
 target_compile_options(axzb_cli_tests PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
-gtest_discover_tests(axzb_cli_tests DISCOVERY_TIMEOUT 60)
+axzb_link_library_code_first(axzb_cli_tests axzb axzb_simulation axzb_app)
+axzb_add_gtest_batches(axzb_cli_tests)
 
 # The install prefix holds only public headers, and each compiles alone.
 # The image pipeline's headers and the app layer's image files use OpenCV

@@ -119,6 +119,22 @@ Eigen::Vector4d RmsErrorOverBound(Solve solve, NoiseCase noise_case, int n, int 
   return (err.array() / bound.array()).sqrt();
 }
 
+#ifndef AXZB_SANITIZED_BUILD
+#define AXZB_SANITIZED_BUILD 0
+#endif
+
+// The sanitizer build (scripts/build_sanitized.sh, AXZB_SANITIZED_BUILD=1)
+// runs the code under test many times slower than the Release build.
+inline constexpr bool kSanitizedBuild = AXZB_SANITIZED_BUILD != 0;
+
+// How many random problems a property test draws: `full` in the Release
+// suite, `sanitized` (a few) in the sanitizer build. Each problem is
+// checked in full either way; a statistic over all problems (a NEES, a
+// fraction certified) is asserted under `if (FullSize())`, in the Release
+// suite, where it is measured over the full count.
+inline int Problems(int full, int sanitized) { return kSanitizedBuild ? sanitized : full; }
+inline bool FullSize() { return !kSanitizedBuild; }
+
 }  // namespace axzb::testing
 
 #endif  // AXZB_TESTS_TEST_UTIL_H_

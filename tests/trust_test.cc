@@ -23,6 +23,8 @@
 namespace axzb {
 namespace {
 
+using testing::FullSize;
+using testing::Problems;
 using testing::TranslationError;
 
 // The largest error of the 12 parameters in units of their standard
@@ -79,7 +81,8 @@ void Judge(const Problem& p, const Simulation& sim, bool robust, const std::stri
 // failure of the field was built.
 TEST(Trust, HalvesWithRepeatedOrientationsAreRightOrAnError) {
   Tally tally;
-  for (uint64_t seed = 1; seed <= 8; ++seed) {
+  const int sets = Problems(8, 2);
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(sets); ++seed) {
     FieldOptions f;
     // Half the sets also turn about parallel axes only (one joint): X and
     // Z are then not determined, whatever the residual says.
@@ -100,7 +103,7 @@ TEST(Trust, HalvesWithRepeatedOrientationsAreRightOrAnError) {
     }
   }
   // The property is not met by failing: the sets of general motion succeed.
-  EXPECT_GE(tally.ok, 8) << tally.ok << " ok, " << tally.failed << " failed";
+  EXPECT_GE(tally.ok, FullSize() ? 8 : 1) << tally.ok << " ok, " << tally.failed << " failed";
 }
 
 // The field's families: few degrees of spread, parallel axes, noise on B
@@ -112,7 +115,7 @@ TEST(Trust, FieldFamiliesAreRightOrAnError) {
   for (FieldMotion motion : {FieldMotion::kSpread, FieldMotion::kParallelAxes}) {
     for (double spread : {3.0, 20.0}) {
       for (bool with_model : {true, false}) {
-        for (uint64_t seed = 1; seed <= 3; ++seed) {
+        for (uint64_t seed = 1; seed <= static_cast<uint64_t>(Problems(3, 1)); ++seed) {
           FieldOptions f;
           f.num_stations = 15;
           f.motion = motion;
@@ -177,12 +180,13 @@ TEST(Trust, RobustKeepsWhatThePlainFitExplains) {
 TEST(Trust, MlOnFieldFamiliesIsAtItsMinimumAndConsistent) {
   double nees = 0.0;
   int trials = 0, undetermined = 0;
-  // Fewer and smaller sets where they cost more (the sanitizer build runs
-  // this too): 18 of 8 stations, 9 of 30, one of 250.
+  // Fewer and smaller sets where they cost more: 18 of 8 stations, 9 of 30,
+  // one of 250 (in the sanitizer build 6 of 8 and 3 of 30).
   for (int n : {8, 30, 250}) {
     for (double spread : {2.0, 5.0, 10.0}) {
       if (n == 250 && spread != 5.0) continue;
-      for (uint64_t seed = 1; seed <= (n == 8 ? 6u : n == 30 ? 3u : 1u); ++seed) {
+      const int sets = n == 8 ? Problems(6, 2) : n == 30 ? Problems(3, 1) : Problems(1, 0);
+      for (uint64_t seed = 1; seed <= static_cast<uint64_t>(sets); ++seed) {
         FieldOptions f;
         f.num_stations = n;
         f.rotation_spread_deg = spread;
@@ -241,7 +245,8 @@ TEST(Trust, MlOnFieldFamiliesIsAtItsMinimumAndConsistent) {
       }
     }
   }
-  ASSERT_GE(trials, 20);
+  ASSERT_GE(trials, FullSize() ? 20 : 5);
+  if (!FullSize()) return;  // a NEES over a few sets says little
   EXPECT_GT(nees / trials, 0.8) << trials << " trials, " << undetermined << " undetermined";
   EXPECT_LT(nees / trials, 1.25) << trials << " trials, " << undetermined << " undetermined";
 }

@@ -28,6 +28,7 @@
 #include "axzb/numerics/translations.h"
 #include "axzb/numerics/vec.h"
 #include "axzb/simulation/simulator.h"
+#include "test_util.h"
 
 namespace axzb {
 namespace {
@@ -192,8 +193,8 @@ TEST(RefineRotations, EndsAtAStationaryPoint) {
 // minimum; the certified X, Z have the reported C.
 TEST(Certify, CertifiedMeansNoLowerCostExists) {
   int certified = 0;
-  const int trials = 40;
-  for (uint64_t seed = 0; seed < trials; ++seed) {
+  const int trials = testing::Problems(40, 6);
+  for (uint64_t seed = 0; seed < static_cast<uint64_t>(trials); ++seed) {
     const Problem problem = HardInstance(seed);
     // A deliberately poor candidate: the truth's neighbourhood is not given.
     std::mt19937 rng(static_cast<unsigned>(seed));
@@ -214,7 +215,7 @@ TEST(Certify, CertifiedMeansNoLowerCostExists) {
     }
   }
   // The relaxation is tight on nearly all of them: the check above is not vacuous.
-  EXPECT_GE(certified, trials * 9 / 10);
+  EXPECT_GE(certified, testing::FullSize() ? trials * 9 / 10 : 1);
 }
 
 // A candidate started far away on purpose that ends in a local minimum
@@ -222,7 +223,7 @@ TEST(Certify, CertifiedMeansNoLowerCostExists) {
 // global minimum.
 TEST(CertifyCandidate, ALocalMinimumThatIsNotGlobalIsNotCertified) {
   int local_minima = 0;
-  for (uint64_t seed = 0; seed < 40; ++seed) {
+  for (uint64_t seed = 0; seed < static_cast<uint64_t>(testing::Problems(40, 8)); ++seed) {
     const Problem problem = HardInstance(seed);
     std::mt19937 rng(static_cast<unsigned>(seed + 77));
     const StatusOr<Certificate> global = Certify(problem, Rigid3(), Rigid3());
@@ -247,7 +248,8 @@ TEST(CertifyCandidate, ALocalMinimumThatIsNotGlobalIsNotCertified) {
       }
     }
   }
-  EXPECT_GE(local_minima, 5);  // the instances do have such local minima
+  // The instances do have such local minima (counted over all 40).
+  if (testing::FullSize()) EXPECT_GE(local_minima, 5);
 }
 
 // The full relaxation in CSDP's format, built here from the contract's cost
@@ -415,7 +417,8 @@ TEST(Certify, CertifiedCostIsTheOptimumOfAnIndependentSdp) {
   ASSERT_FALSE(CsdpReference::Binary().empty())
       << "csdp not found: install Debian's coinor-csdp (scripts/setup.sh does)";
   int compared = 0;
-  for (uint64_t seed = 0; seed < 12; ++seed) {
+  const int instances = testing::Problems(12, 3);
+  for (uint64_t seed = 0; seed < static_cast<uint64_t>(instances); ++seed) {
     const Problem problem = HardInstance(seed);
     const StatusOr<Certificate> c = Certify(problem, Rigid3(), Rigid3());
     ASSERT_TRUE(c.ok());
@@ -436,7 +439,7 @@ TEST(Certify, CertifiedCostIsTheOptimumOfAnIndependentSdp) {
           << seed;
     }
   }
-  EXPECT_GE(compared, 10);
+  EXPECT_GE(compared, testing::FullSize() ? 10 : 1);
 }
 
 // Units: the same data in metres and in millimetres (noise model scaled

@@ -15,6 +15,7 @@
 #include "axzb/images/pnp.h"
 #include "axzb/images/synthetic.h"
 #include "axzb/model/metrics.h"
+#include "test_util.h"
 
 namespace axzb {
 namespace {
@@ -91,14 +92,14 @@ SyntheticImagesOptions Family(CameraSetup setup, int stations, uint64_t seed) {
 TEST(PipelineTrust, RepeatedOrientationsNeverGiveAConfidentWrongAnswer) {
   int ok = 0, refused = 0;
   for (CameraSetup setup : {CameraSetup::kEyeInHand, CameraSetup::kEyeToHand}) {
-    for (int groups = 1; groups <= 3; ++groups) {
+    for (int groups = 1; groups <= testing::Problems(3, 2); ++groups) {
       SyntheticImagesOptions o = Family(setup, 20, 40 + groups);
       o.motion.shared_stations = 12;
       o.motion.shared_orientations = groups;
       const SyntheticImages data = MakeSyntheticImages(o);
       ASSERT_EQ(data.stations.size(), 20u);
       Rng rng(groups);
-      for (int trial = 0; trial < 5; ++trial) {
+      for (int trial = 0; trial < testing::Problems(5, 2); ++trial) {
         const std::vector<int> half = RandomSubset(20, 10, rng);
         const bool with_camera = trial % 2 == 0;
         const ImageHalf h = TakeHalf(data, half, with_camera);
@@ -130,7 +131,7 @@ TEST(PipelineTrust, ParallelAxesAndPureTranslationsAreRefusedWithTheReason) {
       const SyntheticImages data = MakeSyntheticImages(o);
       ASSERT_EQ(data.stations.size(), 16u);
       Rng rng(7 + kind);
-      for (int trial = 0; trial < 3; ++trial) {
+      for (int trial = 0; trial < testing::Problems(3, 1); ++trial) {
         const ImageHalf h = TakeHalf(data, RandomSubset(16, 8, rng), trial % 2 == 0);
         const ImageCalibrationResult r = CalibrateDetections(h.dataset, h.detections, 640, 480);
         const std::string where = std::string(SetupToString(setup)) +
@@ -197,7 +198,8 @@ TEST(PipelineTrust, TheIssuesLargeBoardHalvesAreCalibrated) {
       std::swap(others[i - 1], others[static_cast<size_t>(rng.Uniform() * i)]);
     }
     // Every half is drawn (the same sequence whatever is run); some run.
-    if (trial > 2 && trial < 10) continue;
+    const bool runs = testing::FullSize() ? trial <= 2 || trial >= 10 : trial == 0 || trial == 11;
+    if (!runs) continue;
     std::vector<int> half = {0, 1, 2, 3, 4, 5};
     for (int k = 0; k < 4; ++k) half.push_back(others[k]);
     const ImageHalf h = TakeHalf(data, half, false);
@@ -211,7 +213,7 @@ TEST(PipelineTrust, TheIssuesLargeBoardHalvesAreCalibrated) {
       EXPECT_TRUE(s.ok) << where << ": " << s.message;
     }
   }
-  EXPECT_EQ(robust_starts, 5) << "a robust start on every half";
+  EXPECT_EQ(robust_starts, testing::FullSize() ? 5 : 2) << "a robust start on every half";
 }
 
 // The issue's mechanism, reproduced on the refinement: a pose-level start
