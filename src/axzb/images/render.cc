@@ -72,8 +72,9 @@ class Pattern {
       const int m = marker_of_square_[j * t_.squares_x + i];
       if (m < 0) return kBlack;
       const Marker& marker = markers_[m];
-      const Eigen::Vector2d d = Eigen::Vector2d(x, y) - marker.origin;
-      const double a = d.dot(marker.axis_u), b = d.dot(marker.axis_v);  // in cells
+      const double dx = x - marker.origin.x(), dy = y - marker.origin.y();
+      const double a = dx * marker.axis_u.x() + dy * marker.axis_u.y();  // in cells
+      const double b = dx * marker.axis_v.x() + dy * marker.axis_v.y();
       if (a < 0.0 || b < 0.0 || a >= cells_ || b >= cells_) return kWhite;
       return marker.bits(static_cast<int>(b), static_cast<int>(a)) ? kWhite : kBlack;
     } else if constexpr (T == TargetType::kCircleGrid) {
@@ -148,12 +149,15 @@ void Rasterize(const Pattern& pattern, const cv::Mat& rays, const Eigen::Matrix3
   const int width = image->cols, height = image->rows;
   // Sample (i, j) of the s x s at column i s + j, row j s + i of an s^2 x s^2
   // grid over the pixel: no two samples share a column or a row.
-  std::vector<Eigen::Vector2d> offset;
+  // Plain scalars in the loop below: it runs s^2 times per pixel.
+  std::vector<double> offset_u, offset_v;
   for (int j = 0; j < s; ++j) {
     for (int i = 0; i < s; ++i) {
-      offset.emplace_back((i * s + j + 0.5) / (s * s) - 0.5, (j * s + i + 0.5) / (s * s) - 0.5);
+      offset_u.push_back((i * s + j + 0.5) / (s * s) - 0.5);
+      offset_v.push_back((j * s + i + 0.5) / (s * s) - 0.5);
     }
   }
+  const int samples = s * s;
   const float inv_samples = 1.0f / static_cast<float>(s * s);
   const float all_background = level_of[kBackground] * static_cast<float>(s * s);
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
@@ -172,12 +176,16 @@ void Rasterize(const Pattern& pattern, const cv::Mat& rays, const Eigen::Matrix3
           const Eigen::Vector3d q0 = Hinv * Eigen::Vector3d(n[0], n[1], 1.0);
           const Eigen::Vector3d dq_u = Hinv.leftCols<2>() * Eigen::Vector2d(n_u[0], n_u[1]);
           const Eigen::Vector3d dq_v = Hinv.leftCols<2>() * Eigen::Vector2d(n_v[0], n_v[1]);
-          for (const Eigen::Vector2d& o : offset) {
-            const Eigen::Vector3d q = q0 + o.x() * dq_u + o.y() * dq_v;
+          const double x0 = q0.x(), y0 = q0.y(), z0 = q0.z();
+          const double xu = dq_u.x(), yu = dq_u.y(), zu = dq_u.z();
+          const double xv = dq_v.x(), yv = dq_v.y(), zv = dq_v.z();
+          for (int k = 0; k < samples; ++k) {
+            const double a = offset_u[k], b = offset_v[k];
+            const double z = z0 + a * zu + b * zv;
             Level level = kBackground;
-            if (q.z() > 0.0) {
-              const double inv_z = 1.0 / q.z();
-              level = pattern.At<T>(q.x() * inv_z, q.y() * inv_z);
+            if (z > 0.0) {
+              const double inv_z = 1.0 / z;
+              level = pattern.At<T>((x0 + a * xu + b * xv) * inv_z, (y0 + a * yu + b * yv) * inv_z);
             }
             sum += level_of[level];
           }
