@@ -1033,7 +1033,9 @@ TEST(Cli, BadCsvFoldersGetAOneLineErrorNamingTheFileAndRow) {
     EXPECT_TRUE(OneLine(r.err)) << r.err;
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(detail.at(c.name)), std::string::npos) << r.err;
-    if (std::string(c.name) != "partner") EXPECT_NE(r.err.find("row "), std::string::npos) << r.err;
+    if (std::string(c.name) != "partner") {
+      EXPECT_NE(r.err.find("row "), std::string::npos) << r.err;
+    }
   }
 }
 
