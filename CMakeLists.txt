@@ -50,9 +50,15 @@ if(AXZB_BUILD_FUZZERS)
     message(FATAL_ERROR "AXZB_BUILD_FUZZERS needs clang: -DCMAKE_CXX_COMPILER=clang++")
   endif()
   # Sanitizers everywhere; libFuzzer's coverage instrumentation only where the
-  # harnesses run (the libraries, src/axzb, and fuzz/, which links libFuzzer):
-  # the tests and the CLI are not fuzzed, and compile faster without it.
+  # harnesses run (the layers they call, src/axzb/CMakeLists.txt, and fuzz/,
+  # which links libFuzzer): the tests and the CLI are not fuzzed, and compile
+  # faster without it. UBSan runs every check of -fsanitize=undefined except
+  # four whose instrumentation of each memory access made the libraries'
+  # compile take 1.7x as long (docs/fuzzing.md): null and object-size (a bad
+  # access through such a pointer is an ASan report), alignment and
+  # pointer-overflow.
   add_compile_options(-fsanitize=address,undefined
+                      -fno-sanitize=alignment,null,pointer-overflow,object-size
                       -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
   set(AXZB_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)

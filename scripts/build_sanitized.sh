@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Configures and builds ./build-san: clang, AddressSanitizer +
-# UndefinedBehaviorSanitizer on every target, libFuzzer coverage
-# instrumentation on the libraries and the harnesses, -O1 with line tables
+# UndefinedBehaviorSanitizer on every target (the checks CMakeLists.txt
+# lists), libFuzzer coverage instrumentation on the layers the harnesses
+# call and on the harnesses, -O1 with line tables
 # (the tests and the CLI -O0: half the compile time; docs/fuzzing.md); Ninja and unity batches as ./build (scripts/setup.sh).
 # It holds the test suite and the fuzz harnesses, so that CI compiles the
 # tree twice in all (./build and this), not three times. Needs clang

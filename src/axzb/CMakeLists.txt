@@ -70,9 +70,13 @@ target_link_libraries(axzb_app PUBLIC axzb axzb_planning axzb_simulation axzb_im
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> yaml-cpp Threads::Threads)
 
 foreach(layer axzb axzb_simulation axzb_images axzb_planning axzb_candidates axzb_app)
-  # libFuzzer's coverage instrumentation (sanitizer build only; top level)
-  target_compile_options(${layer} PRIVATE ${AXZB_FUZZ_COVERAGE})
   axzb_unity_sources(${layer})
+endforeach()
+# libFuzzer's coverage instrumentation (sanitizer build only; top level) on
+# the layers the harnesses in fuzz/ call: poses and solvers, the readers, and
+# the camera and target models the image manifest reader validates.
+foreach(layer axzb axzb_images axzb_app)
+  target_compile_options(${layer} PRIVATE ${AXZB_FUZZ_COVERAGE})
 endforeach()
 
 install(TARGETS axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app EXPORT axzbTargets
