@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages axzb needs (only those missing), then
-# configures and builds it in ./build: Release, Ninja, unity batches
-# (cmake/AxzbBuild.cmake). Safe to run again.
+# configures and builds it in ./build: Release, clang, Ninja, unity batches
+# (cmake/AxzbBuild.cmake). Safe to run again. clang compiles the tree with
+# 0.6x the CPU time of g++ at the same speed of the code (DEVELOPING.md,
+# "Build"); CC=gcc CXX=g++ scripts/setup.sh builds a new ./build with g++.
 # Usage: scripts/setup.sh          everything: library, CLI, tests, benchmarks,
 #                                  Python package (and clang for build-san)
 #        scripts/setup.sh --demo   only what `build/axzb demo` needs: the
@@ -11,15 +13,15 @@ cd "$(dirname "$0")/.."
 mode=${1:-all}
 
 # The library and the CLI.
-packages=(build-essential cmake ninja-build libeigen3-dev libceres-dev libopencv-dev libopencv-contrib-dev
+packages=(build-essential clang cmake ninja-build libeigen3-dev libceres-dev libopencv-dev libopencv-contrib-dev
           libyaml-cpp-dev nlohmann-json3-dev libcli11-dev)
 if [ "$mode" != "--demo" ]; then
-  # The tests, the benchmarks, the Python package; clang for the sanitizer
-  # and fuzzing build; universal-ctags for the test Build.UnityNames;
+  # The tests, the benchmarks, the Python package; clang's sanitizer
+  # runtimes for the sanitizer and fuzzing build; universal-ctags for the test Build.UnityNames;
   # coinor-csdp: the tests' reference SDP solver (certify/).
   packages+=(libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib
              pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv python3-venv
-             clang libclang-rt-14-dev universal-ctags coinor-csdp)
+             libclang-rt-14-dev universal-ctags coinor-csdp)
 fi
 missing=()
 for p in "${packages[@]}"; do
@@ -45,5 +47,5 @@ if [ "$mode" = "--demo" ]; then
 else
   options+=(-DAXZB_BUILD_TESTS=ON -DAXZB_BUILD_BENCHMARKS=ON)
 fi
-cmake -S . -B build "${options[@]}" >/dev/null
+CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S . -B build "${options[@]}" >/dev/null
 cmake --build build -j"$(nproc)" "${targets[@]}"

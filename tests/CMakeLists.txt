@@ -44,6 +44,15 @@ target_compile_options(axzb_cli_tests PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
 axzb_link_library_code_first(axzb_cli_tests axzb axzb_simulation axzb_app)
 axzb_add_gtest_batches(axzb_cli_tests)
 
+# The compiler of the two install tests: g++ where the tree is built with
+# another (scripts/setup.sh builds with clang), as a Debian user's own project
+# would be by default, so that the public headers and the installed package
+# are checked with both compilers.
+find_program(AXZB_CONSUMER_CXX NAMES g++ c++ DOC "Compiler of the install tests' outside project")
+if(NOT AXZB_CONSUMER_CXX)
+  set(AXZB_CONSUMER_CXX ${CMAKE_CXX_COMPILER})
+endif()
+
 # The install prefix holds only public headers, and each compiles alone.
 # The image pipeline's headers and the app layer's image files use OpenCV
 # types (cv::Mat): OpenCV's include directories join Eigen's for them (a
@@ -53,7 +62,7 @@ string(REPLACE ";" "|" AXZB_OPENCV_INCLUDE "${OpenCV_INCLUDE_DIRS}")
 add_test(NAME Install.PublicHeadersCompileAlone
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_headers_prefix
-          -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INCLUDE=${AXZB_EIGEN_INCLUDE}
+          -DCXX=${AXZB_CONSUMER_CXX} -DEIGEN_INCLUDE=${AXZB_EIGEN_INCLUDE}
           "-DOPENCV_INCLUDE=${AXZB_OPENCV_INCLUDE}"
           "-DOPENCV_HEADERS=axzb/images/|axzb/app/image_files.h|axzb/app/image_calibration_json.h|axzb/app/image_report.h"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_headers_test.cmake)
@@ -73,6 +82,6 @@ add_test(NAME Layers.IncludeGraphCatchesViolations
 # built and run against the installed package.
 add_test(NAME Install.ReadmeConsumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/readme_consumer -DCXX=${CMAKE_CXX_COMPILER}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/readme_consumer -DCXX=${AXZB_CONSUMER_CXX}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_consumer_test.cmake)
 set_tests_properties(Install.ReadmeConsumer PROPERTIES TIMEOUT 900)
