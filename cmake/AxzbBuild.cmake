@@ -16,15 +16,19 @@
 #   (cmake/unity_names.py, universal-ctags) checks every pair of files of
 #   every target, whichever batch they fall in; a file that cannot follow the
 #   rule is kept out with axzb_no_unity(file...).
-# - AXZB_TEST_CXX_FLAGS: compile flags for the test binaries and the CLI
-#   only, after the build type's. scripts/build_sanitized.sh passes -O0:
-#   under ASan + UBSan at -O1 the test files took twice the compile time of
-#   -O0, and the code they test (the libraries) stays at -O1.
+# - AXZB_TEST_CXX_FLAGS: compile flags for the test binaries only, after
+#   the build type's; AXZB_CLI_CXX_FLAGS the same for the CLI. The code they
+#   test (the libraries) keeps the build type's flags. scripts/setup.sh
+#   passes -O0 for the tests (their batches took 0.4x the CPU time of -O3),
+#   scripts/build_sanitized.sh -O0 for both (under ASan + UBSan at -O1 the
+#   test files took twice the compile time of -O0).
 
 set(AXZB_UNITY_BATCH_SIZE 8 CACHE STRING "Source files per unity translation unit (CMAKE_UNITY_BUILD=ON)")
 set(CMAKE_UNITY_BUILD_BATCH_SIZE ${AXZB_UNITY_BATCH_SIZE})
-set(AXZB_TEST_CXX_FLAGS "" CACHE STRING "Compile flags for the test binaries and the CLI only (e.g. -O0)")
+set(AXZB_TEST_CXX_FLAGS "" CACHE STRING "Compile flags for the test binaries only (e.g. -O0)")
 separate_arguments(AXZB_TEST_CXX_FLAGS_LIST UNIX_COMMAND "${AXZB_TEST_CXX_FLAGS}")
+set(AXZB_CLI_CXX_FLAGS "" CACHE STRING "Compile flags for the CLI only (e.g. -O0)")
+separate_arguments(AXZB_CLI_CXX_FLAGS_LIST UNIX_COMMAND "${AXZB_CLI_CXX_FLAGS}")
 
 # Keeps the given source files (of the calling directory) out of unity batches.
 function(axzb_no_unity)
@@ -53,18 +57,19 @@ function(axzb_unity_sources target)
   set_property(GLOBAL APPEND PROPERTY AXZB_UNITY_SOURCE_LISTS ${list_file})
 endfunction()
 
-# axzb_link_library_code_first(target lib...): where the target's own code
-# is compiled with other flags than the libraries' (AXZB_TEST_CXX_FLAGS, e.g.
-# the sanitizer build's -O0 tests and CLI), loads every member of the given
-# project libraries before the target's objects (--whole-archive, in the
-# link options, which come first on the link line). An Eigen or Ceres
-# template that both instantiate (JacobiSVD::compute, a product kernel) is
-# then kept in the libraries' optimized copy: the linker keeps the first copy
-# it meets, and with the objects first that was the -O0 one, which made the
-# library code it called run at -O0 (the sanitizer suite's heaviest tests
-# took twice as long). Without AXZB_TEST_CXX_FLAGS, nothing changes.
-function(axzb_link_library_code_first target)
-  if(NOT AXZB_TEST_CXX_FLAGS)
+# axzb_link_library_code_first(target flags lib...): where the target's own
+# code is compiled with other flags than the libraries' (`flags`, the
+# target's AXZB_TEST_CXX_FLAGS or AXZB_CLI_CXX_FLAGS, e.g. -O0), loads every
+# member of the given project libraries before the target's objects
+# (--whole-archive, in the link options, which come first on the link line).
+# An Eigen or Ceres template that both instantiate (JacobiSVD::compute, a
+# product kernel) is then kept in the libraries' optimized copy: the linker
+# keeps the first copy it meets, and with the objects first that was the
+# -O0 one, which made the library code it called run at -O0 (the sanitizer
+# suite's heaviest tests took twice as long). With `flags` empty, nothing
+# changes.
+function(axzb_link_library_code_first target flags)
+  if(NOT flags)
     return()
   endif()
   set(files "")

@@ -14,7 +14,7 @@ options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON)
 # A new build folder uses Ninja; one made before keeps its generator.
 [ -f build-san/CMakeCache.txt ] || options+=(-G Ninja)
 CC=clang CXX=clang++ cmake -S . -B build-san "${options[@]}" \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DAXZB_TEST_CXX_FLAGS=-O0 \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DAXZB_TEST_CXX_FLAGS=-O0 -DAXZB_CLI_CXX_FLAGS=-O0 \
   -DAXZB_BUILD_FUZZERS=ON -DAXZB_BUILD_BENCHMARKS=OFF -DAXZB_BUILD_PYTHON=OFF >/dev/null
 if [ $# -gt 0 ]; then
   cmake --build build-san -j"$(nproc)" --target "$@"

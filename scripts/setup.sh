@@ -45,7 +45,9 @@ if [ "$mode" = "--demo" ]; then
   # Benchmark (the Python package is built only if pybind11 is there).
   [ -f build/CMakeCache.txt ] || options+=(-DAXZB_BUILD_TESTS=OFF -DAXZB_BUILD_BENCHMARKS=OFF)
 else
-  options+=(-DAXZB_BUILD_TESTS=ON -DAXZB_BUILD_BENCHMARKS=ON)
+  # The test binaries at -O0, the libraries they test at the build type's
+  # -O3 (cmake/AxzbBuild.cmake).
+  options+=(-DAXZB_BUILD_TESTS=ON -DAXZB_BUILD_BENCHMARKS=ON -DAXZB_TEST_CXX_FLAGS=-O0)
 fi
 CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S . -B build "${options[@]}" >/dev/null
 cmake --build build -j"$(nproc)" "${targets[@]}"

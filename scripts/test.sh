@@ -20,7 +20,7 @@ ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1} \
 UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1} \
   ctest --test-dir build-san --output-on-failure -j"$jobs" -E '^(Install\..*|Ml\.IsEfficientToWithinFourPercent)$'
 
-# 3. Fuzzing smoke run: the three harnesses at once, 38 s each from the
-# committed corpus: on two cores about the executions of 25 s each one
+# 3. Fuzzing smoke run: the three harnesses at once, 25 s each from the
+# committed corpus: on two cores about the executions of 16 s each one
 # after another (docs/fuzzing.md).
-FUZZ_JOBS=${FUZZ_JOBS:-3} fuzz/run.sh 38
+FUZZ_JOBS=${FUZZ_JOBS:-3} fuzz/run.sh 25

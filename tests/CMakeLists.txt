@@ -29,7 +29,7 @@ axzb_no_unity(${PROJECT_SOURCE_DIR}/src/axzb/images/detect_test.cc
               ${PROJECT_SOURCE_DIR}/src/axzb/images/pipeline_test.cc)
 axzb_unity_sources(axzb_tests)
 target_compile_options(axzb_tests PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
-axzb_link_library_code_first(axzb_tests axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app)
+axzb_link_library_code_first(axzb_tests "${AXZB_TEST_CXX_FLAGS}" axzb axzb_planning axzb_simulation axzb_images axzb_candidates axzb_app)
 axzb_add_gtest_batches(axzb_tests SOLO "^Ml\\.IsEfficientToWithinFourPercent$")
 
 add_executable(axzb_cli_tests cli_test.cc)
@@ -41,7 +41,7 @@ target_compile_definitions(axzb_cli_tests PRIVATE
 add_dependencies(axzb_cli_tests axzb_cli)
 axzb_unity_sources(axzb_cli_tests)
 target_compile_options(axzb_cli_tests PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
-axzb_link_library_code_first(axzb_cli_tests axzb axzb_simulation axzb_app)
+axzb_link_library_code_first(axzb_cli_tests "${AXZB_TEST_CXX_FLAGS}" axzb axzb_simulation axzb_app)
 axzb_add_gtest_batches(axzb_cli_tests)
 
 # The compiler of the two install tests: g++ where the tree is built with

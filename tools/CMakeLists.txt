@@ -9,7 +9,7 @@ install(TARGETS axzb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # (cli_study.cc; defined for the whole target so that it joins a unity batch).
 target_compile_definitions(axzb_cli PRIVATE AXZB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 axzb_unity_sources(axzb_cli)
-target_compile_options(axzb_cli PRIVATE ${AXZB_TEST_CXX_FLAGS_LIST})
-axzb_link_library_code_first(axzb_cli axzb axzb_simulation axzb_app)
+target_compile_options(axzb_cli PRIVATE ${AXZB_CLI_CXX_FLAGS_LIST})
+axzb_link_library_code_first(axzb_cli "${AXZB_CLI_CXX_FLAGS}" axzb axzb_simulation axzb_app)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/axzb)
