@@ -640,12 +640,21 @@ Solution<MpsoSummary> internal::MpsoCore(const Problem& problem, const MpsoOptio
   return result;
 }
 
-StatusOr<double> MpsoFitness(const Problem& problem, const Rigid3& X, const Rigid3& Z,
-                             const MpsoOptions& options) {
+namespace {
+
+// The public entry points' validation (as SolveMpso's), then the swarm's setup.
+StatusOr<Setup> CheckedSwarm(const Problem& problem, const MpsoOptions& options) {
   const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
                                                  options.observability_tolerance_rad);
   if (!check.ok()) return check;
-  const StatusOr<Setup> prepared = PrepareSwarm(problem, options);
+  return PrepareSwarm(problem, options);
+}
+
+}  // namespace
+
+StatusOr<double> MpsoFitness(const Problem& problem, const Rigid3& X, const Rigid3& Z,
+                             const MpsoOptions& options) {
+  const StatusOr<Setup> prepared = CheckedSwarm(problem, options);
   if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   const Rigid3 X_internal(X.rotation, X.translation / s.L0);
@@ -656,10 +665,7 @@ StatusOr<double> MpsoFitness(const Problem& problem, const Rigid3& X, const Rigi
 
 Solution<MpsoSummary> PolishMpso(const Problem& problem, const Rigid3& X0, const Rigid3& Z0,
                                  const MpsoOptions& options) {
-  const Check check = internal::CheckSolverInput(Method::kMpso, problem, options,
-                                                 options.observability_tolerance_rad);
-  if (!check.ok()) return check;
-  const StatusOr<Setup> prepared = PrepareSwarm(problem, options);
+  const StatusOr<Setup> prepared = CheckedSwarm(problem, options);
   if (!prepared.ok()) return prepared.check;
   const Setup& s = prepared.value;
   Solution<MpsoSummary> result;
