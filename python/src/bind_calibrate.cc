@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "axzb/app/pose_json.h"
 #include "axzb/calibration/calibrate.h"
@@ -231,6 +232,14 @@ std::string CertificateRepr(const Certificate& c) {
   return s.str();
 }
 
+// X and Z given as 4x4 homogeneous matrices: read and checked.
+std::pair<Rigid3, Rigid3> ToXZ(py::object X, py::object Z) {
+  const Eigen::Matrix4d mx = ToMatrix4(X, "X"), mz = ToMatrix4(Z, "Z");
+  ThrowIfFailed(CheckHomogeneous(mx, "X"));
+  ThrowIfFailed(CheckHomogeneous(mz, "Z"));
+  return {Rigid3::FromMatrix(mx), Rigid3::FromMatrix(mz)};
+}
+
 }  // namespace
 
 void BindCertificate(py::module_& m) {
@@ -268,12 +277,9 @@ void BindCertificate(py::module_& m) {
       "certify",
       [](py::object A, py::object B, py::object X, py::object Z, py::object noise, bool search) {
         const Problem problem = ToProblem(A, B, noise);
-        const Eigen::Matrix4d mx = ToMatrix4(X, "X"), mz = ToMatrix4(Z, "Z");
-        ThrowIfFailed(CheckHomogeneous(mx, "X"));
-        ThrowIfFailed(CheckHomogeneous(mz, "Z"));
-        const StatusOr<Certificate> c = [&] {
+        const auto [x, z] = ToXZ(X, Z);
+        const StatusOr<Certificate> c = [&, x = x, z = z] {
           py::gil_scoped_release release;
-          const Rigid3 x = Rigid3::FromMatrix(mx), z = Rigid3::FromMatrix(mz);
           return search ? Certify(problem, x, z) : CertifyCandidate(problem, x, z);
         }();
         ThrowIfFailed(c.check);
@@ -507,12 +513,10 @@ on bad input. The GIL is released during the solve.)doc");
       [](py::object A, py::object B, py::object X, py::object Z, py::object noise) {
         if (noise.is_none()) throw py::value_error("noise: the bound needs a noise model");
         const Problem problem = ToProblem(A, B, noise);
-        const Eigen::Matrix4d mx = ToMatrix4(X, "X"), mz = ToMatrix4(Z, "Z");
-        ThrowIfFailed(CheckHomogeneous(mx, "X"));
-        ThrowIfFailed(CheckHomogeneous(mz, "Z"));
-        const StatusOr<Uncertainty> bound = [&] {
+        const auto [x, z] = ToXZ(X, Z);
+        const StatusOr<Uncertainty> bound = [&, x = x, z = z] {
           py::gil_scoped_release release;
-          return CramerRaoBound(problem.pairs, Rigid3::FromMatrix(mx), Rigid3::FromMatrix(mz), *problem.noise);
+          return CramerRaoBound(problem.pairs, x, z, *problem.noise);
         }();
         ThrowIfFailed(bound.check);
         return bound.value;

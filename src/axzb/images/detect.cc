@@ -219,6 +219,17 @@ void RefineChessboardCorners(const cv::Mat& grey, int cols, int rows, int half_w
   }
 }
 
+// A grid target's detection: every point found (else `not_found`), put in
+// the target's order (CanonicalizeGrid), with the ambiguity of that order.
+Detection FullGrid(const cv::Mat& grey, const Target& target, bool found,
+                   std::vector<cv::Point2f> points, const std::string& not_found) {
+  if (!found || points.size() != static_cast<size_t>(target.NumPoints())) return NotFound(not_found);
+  const bool ambiguous = CanonicalizeGrid(grey, target, &points);
+  Detection d = Found(points, AllIds(target.NumPoints()));
+  d.orientation_ambiguous = ambiguous;
+  return d;
+}
+
 Detection DetectChessboard(const cv::Mat& grey, const Target& target,
                            const DetectionOptions& options) {
   const cv::Size size(target.cols, target.rows);
@@ -233,14 +244,9 @@ Detection DetectChessboard(const cv::Mat& grey, const Target& target,
     found = cv::findChessboardCornersSB(grey, size, corners,
                                         cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
   }
-  if (!found || corners.size() != static_cast<size_t>(target.NumPoints())) {
-    return NotFound("chessboard " + Size(target) + " not found (" +
-                    ChessboardDetectorToString(options.chessboard_detector) + ")");
-  }
-  const bool ambiguous = CanonicalizeGrid(grey, target, &corners);
-  Detection d = Found(corners, AllIds(target.NumPoints()));
-  d.orientation_ambiguous = ambiguous;
-  return d;
+  return FullGrid(grey, target, found, std::move(corners),
+                  "chessboard " + Size(target) + " not found (" +
+                      ChessboardDetectorToString(options.chessboard_detector) + ")");
 }
 
 Detection DetectCircleGrid(const cv::Mat& grey, const Target& target,
@@ -255,14 +261,9 @@ Detection DetectCircleGrid(const cv::Mat& grey, const Target& target,
   std::vector<cv::Point2f> centres;
   const bool found =
       cv::findCirclesGrid(grey, cv::Size(target.cols, target.rows), centres, flags, blobs);
-  if (!found || centres.size() != static_cast<size_t>(target.NumPoints())) {
-    return NotFound(std::string(asymmetric ? "asymmetric circle grid " : "circle grid ") +
-                    Size(target) + " not found");
-  }
-  const bool ambiguous = CanonicalizeGrid(grey, target, &centres);
-  Detection d = Found(centres, AllIds(target.NumPoints()));
-  d.orientation_ambiguous = ambiguous;
-  return d;
+  return FullGrid(grey, target, found, std::move(centres),
+                  std::string(asymmetric ? "asymmetric circle grid " : "circle grid ") +
+                      Size(target) + " not found");
 }
 
 Detection DetectCharuco(const cv::Mat& grey, const Target& target,
