@@ -5,7 +5,7 @@
 # 0.6x the CPU time of g++ at the same speed of the code (DEVELOPING.md,
 # "Build"); CC=gcc CXX=g++ scripts/setup.sh builds a new ./build with g++.
 # Usage: scripts/setup.sh          everything: library, CLI, tests, benchmarks,
-#                                  Python package (and clang for build-san)
+#                                  Python package (and clang's sanitizer runtimes for build-san)
 #        scripts/setup.sh --demo   only what `build/axzb demo` needs: the
 #                                  libraries and the CLI (scripts/run.sh)
 set -euo pipefail
