@@ -2,7 +2,7 @@
 # tests of a GoogleTest binary and writes the CTest file that registers them
 # in batches, one process per batch instead of one per test.
 #   cmake -DTEST_EXECUTABLE=... -DCTEST_FILE=... -DBATCH_SIZE=N
-#         [-DSOLO=regex] [-DTEST_PROPERTIES=k|v|...] -P gtest_batches.cmake
+#         [-DSOLO=regex] -P gtest_batches.cmake
 # A batch holds up to BATCH_SIZE consecutive tests of one test suite and is
 # named after the suite: `Suite` when one batch holds the whole suite (filter
 # `Suite.*`), else `Suite/1`, `Suite/2`, ... (filter `Suite.A:Suite.B:...`).
@@ -37,17 +37,8 @@ foreach(line IN LISTS lines)
 endforeach()
 
 set(script "# Written by cmake/gtest_batches.cmake from ${TEST_EXECUTABLE}\n")
-string(REPLACE "|" ";" properties "${TEST_PROPERTIES}")
-set(count 0)
 function(add_batch name filter)
-  set(props "")
-  foreach(p IN LISTS properties)
-    string(APPEND props " \"${p}\"")
-  endforeach()
   string(APPEND script "add_test(\"${name}\" \"${TEST_EXECUTABLE}\" \"--gtest_filter=${filter}\")\n")
-  if(props)
-    string(APPEND script "set_tests_properties(\"${name}\" PROPERTIES${props})\n")
-  endif()
   set(script "${script}" PARENT_SCOPE)
 endfunction()
 

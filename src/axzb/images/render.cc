@@ -158,8 +158,8 @@ void Rasterize(const Pattern& pattern, const cv::Mat& rays, const Eigen::Matrix3
     }
   }
   const int samples = s * s;
-  const float inv_samples = 1.0f / static_cast<float>(s * s);
-  const float all_background = level_of[kBackground] * static_cast<float>(s * s);
+  const float inv_samples = 1.0f / static_cast<float>(samples);
+  const float all_background = level_of[kBackground] * static_cast<float>(samples);
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
     for (int v = range.start; v < range.end; ++v) {
       const cv::Vec2d* above = rays.ptr<cv::Vec2d>(v);
